@@ -1,0 +1,87 @@
+cmake_minimum_required(VERSION 3.21)
+project(fido VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Fido: a universal robot control system trained by reinforcement")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FIDO_BUILD_TESTS "Build the unit tests" ${PROJECT_IS_TOP_LEVEL})
+option(FIDO_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(FIDO_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
+option(FIDO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FIDO_WERROR "Treat warnings as errors" OFF)
+set(FIDO_SCALAR "double" CACHE STRING "Internal scalar type of the learning library: double or float")
+set_property(CACHE FIDO_SCALAR PROPERTY STRINGS double float)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+include(cmake/FidoWarnings.cmake)
+
+# --- The core learning library: Eigen and the standard library only -------------------------------
+add_library(fido
+  src/assert.cpp
+  src/nn/activation.cpp
+  src/nn/network.cpp
+  src/nn/parameters.cpp
+  src/nn/trainer.cpp
+  src/persist/byte_io.cpp
+  src/persist/model_format.cpp
+  src/persist/nn_io.cpp
+  src/rl/action_selection.cpp
+  src/rl/architecture_search.cpp
+  src/rl/control_system.cpp
+  src/rl/control_system_config.cpp
+  src/rl/control_system_io.cpp
+  src/rl/discrete_q_learner.cpp
+  src/rl/discrete_q_learner_io.cpp
+  src/rl/replay_memory.cpp
+  src/rl/wire_fit_q.cpp
+  src/rl/wire_fitting.cpp
+)
+add_library(fido::fido ALIAS fido)
+target_compile_features(fido PUBLIC cxx_std_20)
+set_target_properties(fido PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)
+target_include_directories(fido
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(fido PUBLIC Eigen3::Eigen)
+if(FIDO_SCALAR STREQUAL "float")
+  target_compile_definitions(fido PUBLIC FIDO_SCALAR_FLOAT)
+elseif(NOT FIDO_SCALAR STREQUAL "double")
+  message(FATAL_ERROR "FIDO_SCALAR must be double or float, not '${FIDO_SCALAR}'")
+endif()
+fido_set_warnings(fido)
+
+if(FIDO_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  target_compile_options(fido PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(fido PUBLIC -fsanitize=address,undefined)
+endif()
+
+# --- Install and export, so that find_package(fido CONFIG) works ----------------------------------
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS fido EXPORT fidoTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/fido DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT fidoTargets NAMESPACE fido:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fido)
+configure_package_config_file(cmake/fidoConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/fidoConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fido)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/fidoConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/fidoConfig.cmake ${PROJECT_BINARY_DIR}/fidoConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fido)
+
+if(FIDO_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(FIDO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FIDO_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

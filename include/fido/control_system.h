@@ -1,0 +1,144 @@
+// Fido's control system (paper §3): wire-fitted Q-learning with a neural network, driven by an
+// uncertainty value that sets the exploration temperature, age-weighted experience replay, and an
+// architecture search over hidden neurons and wires.
+//
+// Usage:
+//   fido::ControlSystemConfig config;
+//   config.state_dims = 1;
+//   config.action_min = {0.0};
+//   config.action_max = {1.0};
+//   fido::ControlSystem fido(config);
+//   auto action = fido.choose_action({light});
+//   ... act ...
+//   fido.reward(0.8, {light_after});
+//
+// Every field below has a default that works across tasks without tuning (universality is the
+// claim); the bench shows what each switchable mechanism contributes. Internally actions are
+// normalised to [-1, 1] per dimension, so the defaults do not depend on the units of the box.
+//
+// Not thread-safe. Copying clones the whole learner; moving is cheap (one pointer).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "fido/learner.h"
+#include "fido/nn/activation.h"
+#include "fido/nn/trainer.h"
+
+namespace fido {
+
+struct ControlSystemConfig {
+  std::size_t state_dims = 0;
+  std::vector<double> action_min, action_max;  // the box of allowed actions; min < max per dim
+  std::uint64_t seed = 0;
+
+  // --- Model (paper §3.1) -------------------------------------------------------------------
+  std::vector<std::size_t> hidden_layers = {12};  // initial neurons per hidden layer
+  nn::Activation hidden_activation = nn::Activation::tanh;
+  std::size_t wires = 0;  // initial wire count; 0 picks 2 * action_dims + 2
+  nn::TrainerConfig trainer = {};  // Adadelta, as in the paper
+
+  // --- Wire fitting and the Q update (Eq. 3, 4, 6) -------------------------------------------
+  double smoothing = 0.01;        // c in Eq. 4
+  double interpolation_k = 1e-4;  // k in Eq. 4
+  double learning_rate = 0.95;    // α in Eq. 3, in (0, 1]
+  double discount = 0.2;          // γ in Eq. 3, in [0, 1)
+  std::size_t wire_steps = 8;     // gradient-descent steps on Eq. 6 per update
+  double wire_step_size = 0.5;    // their step size (normalised action units)
+  std::size_t network_steps = 2;  // trainer steps fitting the network to the new wires
+
+  // --- Exploration (§3.2, §3.3, Eq. 7) --------------------------------------------------------
+  // Temperature = clamp(temperature_scale * uncertainty, temperature_floor, temperature_ceiling)
+  // when adaptive; otherwise fixed_temperature (the paper's constant T ≈ 0.15).
+  bool adaptive_temperature = true;
+  double temperature_scale = 10.0;
+  double temperature_floor = 0.01;  // keeps a little exploration for retraining
+  double temperature_ceiling = 1.0;
+  double fixed_temperature = 0.15;
+  // Boltzmann candidates: the wires' actions, plus uniform draws from the box, plus Gaussian
+  // perturbations of the best wire. The cost is linear in action dimensions.
+  std::size_t random_candidates = 8;
+  std::size_t local_candidates = 4;
+  double local_spread = 0.15;  // std. dev. of the perturbations, in normalised units
+
+  // --- Experience replay (§3.4) ---------------------------------------------------------------
+  bool experience_replay = true;
+  std::size_t replay_capacity = 256;  // ring buffer; the oldest experience is overwritten
+  double replay_half_life = 64.0;     // sampling weight halves every this many newer experiences
+  // Replays per reward = clamp(replay_scale / uncertainty, replay_min, replay_max).
+  double replay_scale = 0.01;
+  std::size_t replay_min = 4;
+  std::size_t replay_max = 24;
+
+  // --- Dynamic architecture (§3.5, Eq. 8-10) --------------------------------------------------
+  bool architecture_search = true;
+  std::size_t architecture_interval = 50;  // rewards between SPSA steps
+  std::size_t min_hidden = 4, max_hidden = 32;  // neurons per hidden layer
+  std::size_t min_wires = 2, max_wires = 16;
+  double spsa_gain = 4.0;           // a in Eq. 8 (a_n = a / (n + 1)^0.602; J is relative)
+  double spsa_perturbation = 2.0;   // c in Eq. 9 (c_n = c / (n + 1)^0.101), in units
+  std::size_t spsa_sample = 16;     // experiences for J (trained on one half, scored on the other)
+  std::size_t spsa_epochs = 2;      // brief training passes before scoring
+
+  // --- Fido additions (switchable; see docs/algorithm.md) -------------------------------------
+  // Initialise the output biases so that the wires start spread over the action box (a Halton
+  // sequence) with equal q, instead of all near the box centre.
+  bool spread_initial_wires = true;
+
+  // Throws std::invalid_argument naming the first bad field and its value.
+  void validate() const;
+  std::size_t action_dims() const { return action_min.size(); }
+  std::size_t initial_wires() const { return wires != 0 ? wires : 2 * action_dims() + 2; }
+};
+
+class ControlSystem final : public Learner {
+ public:
+  // Throws std::invalid_argument when the config is invalid.
+  explicit ControlSystem(ControlSystemConfig config);
+  ~ControlSystem() override;
+  ControlSystem(const ControlSystem& other);
+  ControlSystem& operator=(const ControlSystem& other);
+  ControlSystem(ControlSystem&& other) noexcept;
+  ControlSystem& operator=(ControlSystem&& other) noexcept;
+
+  using Learner::best_action;
+  using Learner::choose_action;
+  using Learner::reward;
+  std::vector<double> choose_action(std::span<const double> state) override;
+  std::vector<double> best_action(std::span<const double> state) const override;
+  void reward(double reward, std::span<const double> new_state) override;
+  void reset() override;
+  LearnerStats stats() const override;
+
+  // §3.2: mean squared difference between the wires before and after the last update.
+  double uncertainty() const;
+  // Eq. 7 temperature now in use.
+  double temperature() const;
+  const ControlSystemConfig& config() const;
+
+  // Persistence of the whole learner: network and architecture, trainer state, replay memory,
+  // uncertainty and temperature, RNG state, pending action and config. A loaded learner continues
+  // exactly as the saved one would have. save() writes atomically (temp file + rename) and throws
+  // ModelError on I/O failure; load() and from_bytes() throw ModelError for a missing, truncated,
+  // corrupted, foreign or newer-version model, with a message naming the file ("<memory>" for
+  // bytes) and the problem.
+  void save(const std::filesystem::path& file) const;
+  static ControlSystem load(const std::filesystem::path& file);
+  std::vector<std::uint8_t> to_bytes() const;
+  static ControlSystem from_bytes(std::span<const std::uint8_t> bytes);
+
+  struct Impl;
+
+ private:
+  explicit ControlSystem(std::unique_ptr<Impl> impl);
+  static ControlSystem decode(std::span<const std::uint8_t> bytes, const std::string& source);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fido

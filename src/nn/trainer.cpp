@@ -1,0 +1,120 @@
+#include "fido/nn/trainer.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "fido/assert.h"
+
+namespace fido::nn {
+namespace {
+
+void require(bool ok, const char* field, double value, const char* rule) {
+  if (!ok) {
+    throw std::invalid_argument(std::string("TrainerConfig.") + field + " = " +
+                                std::to_string(value) + ": must be " + rule);
+  }
+}
+
+}  // namespace
+
+void TrainerConfig::validate() const {
+  const auto k = static_cast<unsigned>(kind);
+  if (k > static_cast<unsigned>(TrainerKind::adam)) {
+    throw std::invalid_argument("TrainerConfig.kind = " + std::to_string(k) + ": unknown trainer");
+  }
+  require(std::isfinite(learning_rate) && learning_rate > 0, "learning_rate", learning_rate, "> 0");
+  require(momentum >= 0 && momentum < 1, "momentum", momentum, "in [0, 1)");
+  require(rho > 0 && rho < 1, "rho", rho, "in (0, 1)");
+  require(std::isfinite(epsilon) && epsilon > 0, "epsilon", epsilon, "> 0");
+  require(beta1 >= 0 && beta1 < 1, "beta1", beta1, "in [0, 1)");
+  require(beta2 >= 0 && beta2 < 1, "beta2", beta2, "in [0, 1)");
+}
+
+Trainer::Trainer(TrainerConfig config) : config_(config) { config_.validate(); }
+
+void Trainer::ensure_state(const Parameters& params) {
+  if (first_.same_shape(params)) return;
+  FIDO_ASSERT(first_.layer_count() == 0 && "trainer state out of step with the network");
+  first_.zeros_like(params);
+  second_.zeros_like(params);
+}
+
+void Trainer::step(Parameters& params, const Parameters& gradient, Parameters* applied) {
+  FIDO_ASSERT(params.same_shape(gradient));
+  ensure_state(params);
+  if (applied != nullptr && !applied->same_shape(params)) applied->zeros_like(params);
+  ++steps_;
+  const auto lr = static_cast<Scalar>(config_.learning_rate);
+  const auto eps = static_cast<Scalar>(config_.epsilon);
+
+  // One elementwise rule for weights and biases alike: `p` parameters, `g` gradient, `a`/`b` the
+  // two state arrays, `out` the applied change.
+  auto update = [&](auto p, auto g, auto a, auto b, auto* out) {
+    switch (config_.kind) {
+      case TrainerKind::sgd: {
+        const auto mu = static_cast<Scalar>(config_.momentum);
+        a = mu * a - lr * g;  // velocity
+        p += a;
+        if (out) *out = a;
+        return;
+      }
+      case TrainerKind::adadelta: {
+        // Zeiler 2012, Algorithm 1: E[g²] ← ρE[g²] + (1-ρ)g²; Δx = -RMS[Δx]/RMS[g]·g;
+        // E[Δx²] ← ρE[Δx²] + (1-ρ)Δx².
+        const auto rho = static_cast<Scalar>(config_.rho);
+        a = rho * a + (Scalar(1) - rho) * g.square();
+        auto dx = (-lr * ((b + eps).sqrt() / (a + eps).sqrt()) * g).eval();
+        b = rho * b + (Scalar(1) - rho) * dx.square();
+        p += dx;
+        if (out) *out = dx;
+        return;
+      }
+      case TrainerKind::adam: {
+        const auto b1 = static_cast<Scalar>(config_.beta1);
+        const auto b2 = static_cast<Scalar>(config_.beta2);
+        a = b1 * a + (Scalar(1) - b1) * g;
+        b = b2 * b + (Scalar(1) - b2) * g.square();
+        const auto t = static_cast<double>(steps_);
+        const auto c1 = static_cast<Scalar>(1.0 - std::pow(config_.beta1, t));
+        const auto c2 = static_cast<Scalar>(1.0 - std::pow(config_.beta2, t));
+        auto dx = (-lr * (a / c1) / ((b / c2).sqrt() + eps)).eval();
+        p += dx;
+        if (out) *out = dx;
+        return;
+      }
+    }
+  };
+
+  for (std::size_t l = 0; l < params.layer_count(); ++l) {
+    if (applied != nullptr) {
+      auto w_out = applied->weights[l].array();
+      auto b_out = applied->biases[l].array();
+      update(params.weights[l].array(), gradient.weights[l].array(), first_.weights[l].array(),
+             second_.weights[l].array(), &w_out);
+      update(params.biases[l].array(), gradient.biases[l].array(), first_.biases[l].array(),
+             second_.biases[l].array(), &b_out);
+    } else {
+      using WOut = decltype(params.weights[l].array());
+      using BOut = decltype(params.biases[l].array());
+      update(params.weights[l].array(), gradient.weights[l].array(), first_.weights[l].array(),
+             second_.weights[l].array(), static_cast<WOut*>(nullptr));
+      update(params.biases[l].array(), gradient.biases[l].array(), first_.biases[l].array(),
+             second_.biases[l].array(), static_cast<BOut*>(nullptr));
+    }
+  }
+}
+
+void Trainer::reshape(const std::function<void(Parameters&)>& edit) {
+  if (first_.layer_count() == 0) return;  // no state yet: it will be sized on first use
+  edit(first_);
+  edit(second_);
+}
+
+void Trainer::reset() {
+  first_ = Parameters{};
+  second_ = Parameters{};
+  steps_ = 0;
+}
+
+}  // namespace fido::nn

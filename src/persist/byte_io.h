@@ -1,0 +1,72 @@
+// Little-endian binary encoding for model files, independent of the host's byte order and word
+// size. ByteReader checks every read against the bytes that remain, and every length against what
+// those bytes could hold, so a corrupted length cannot make it allocate wildly or read past the end;
+// every failure throws ModelError naming the source.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "fido/scalar.h"
+
+namespace fido::persist {
+
+class ByteWriter {
+ public:
+  explicit ByteWriter(std::vector<std::uint8_t>& out) : out_(out) {}
+
+  void u8(std::uint8_t v) { out_.push_back(v); }
+  void u32(std::uint32_t v);
+  void u64(std::uint64_t v);
+  void f64(double v);
+  void boolean(bool v) { u8(v ? 1 : 0); }
+  void size(std::size_t v) { u64(static_cast<std::uint64_t>(v)); }
+  void doubles(std::span<const double> values);
+  void sizes(std::span<const std::size_t> values);
+  void vector(const Vector& v);  // length + entries as f64
+  void matrix(const Matrix& m);  // rows, cols + column-major entries as f64
+  void bytes(std::span<const std::uint8_t> data) { out_.insert(out_.end(), data.begin(), data.end()); }
+
+ private:
+  std::vector<std::uint8_t>& out_;
+};
+
+class ByteReader {
+ public:
+  ByteReader(std::span<const std::uint8_t> data, std::string source)
+      : data_(data), source_(std::move(source)) {}
+
+  std::uint8_t u8();
+  std::uint32_t u32();
+  std::uint64_t u64();
+  double f64();
+  double finite_f64(std::string_view what);  // rejects NaN and infinity
+  bool boolean();
+  // A count of items of `item_bytes` each that must still fit in what remains.
+  std::size_t count(std::size_t item_bytes, std::string_view what);
+  std::size_t size() { return static_cast<std::size_t>(u64()); }
+  std::vector<double> doubles(std::string_view what);
+  std::vector<std::size_t> sizes(std::string_view what);
+  Vector vector(std::string_view what);
+  Matrix matrix(std::string_view what);
+
+  std::size_t remaining() const { return data_.size() - offset_; }
+  std::size_t offset() const { return offset_; }
+  const std::string& source() const { return source_; }
+  // Throws ModelError "<source>: <problem>".
+  [[noreturn]] void fail(std::string_view problem) const;
+  // Throws unless every byte was consumed.
+  void expect_end() const;
+
+ private:
+  void need(std::size_t n, std::string_view what);
+  std::span<const std::uint8_t> data_;
+  std::size_t offset_ = 0;
+  std::string source_;
+};
+
+}  // namespace fido::persist

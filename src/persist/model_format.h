@@ -1,0 +1,40 @@
+// The model container: framing, checksum and atomic file writes.
+//
+// Layout (all integers little-endian):
+//   offset 0   8 bytes  magic "\x89FIDO\r\n\x1a" (the PNG trick: catches text-mode mangling)
+//   offset 8   u32      format version (kFormatVersion)
+//   offset 12  u32      model kind (ModelKind)
+//   offset 16  u64      payload size in bytes
+//   offset 24  payload
+//   end - 4    u32      CRC-32 (IEEE 802.3) of every byte before it
+// A reader rejects a wrong magic, a newer version, another kind, a size that does not match, and a
+// checksum mismatch, each with its own message, before it parses any of the payload.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace fido::persist {
+
+inline constexpr std::uint32_t kFormatVersion = 1;
+
+enum class ModelKind : std::uint32_t { control_system = 1, discrete_q_learner = 2 };
+
+std::uint32_t crc32(std::span<const std::uint8_t> data);
+
+// Wraps a payload in the container.
+std::vector<std::uint8_t> frame_model(ModelKind kind, std::span<const std::uint8_t> payload);
+// Checks the container and returns the payload inside `bytes`. `source` names the file in errors.
+std::span<const std::uint8_t> unframe_model(std::span<const std::uint8_t> bytes, ModelKind kind,
+                                            const std::string& source);
+
+// Writes to "<file>.tmp-<n>" in the same folder, flushes it to disk and renames it over `file`,
+// so a crash leaves either the old model or the new one. Throws ModelError on failure.
+void write_file_atomically(const std::filesystem::path& file, std::span<const std::uint8_t> bytes);
+// Reads a whole file. Throws ModelError naming the file when it cannot.
+std::vector<std::uint8_t> read_file(const std::filesystem::path& file);
+
+}  // namespace fido::persist

@@ -1,0 +1,209 @@
+#include "fido/control_system.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "rl/control_system_impl.h"
+
+namespace fido {
+namespace {
+
+rl::ModelShape model_shape(const ControlSystemConfig& c) {
+  rl::ModelShape s;
+  s.state_dims = c.state_dims;
+  s.action_dims = c.action_dims();
+  s.wires = c.initial_wires();
+  s.hidden = c.hidden_layers;
+  s.hidden_activation = c.hidden_activation;
+  return s;
+}
+
+rl::QUpdateConfig update_config(const ControlSystemConfig& c) {
+  rl::QUpdateConfig u;
+  u.learning_rate = static_cast<Scalar>(c.learning_rate);
+  u.discount = static_cast<Scalar>(c.discount);
+  u.wire_steps = c.wire_steps;
+  u.wire_step_size = static_cast<Scalar>(c.wire_step_size);
+  u.network_steps = c.network_steps;
+  return u;
+}
+
+const ControlSystemConfig& validated(const ControlSystemConfig& c) {
+  c.validate();
+  return c;
+}
+
+}  // namespace
+
+ControlSystem::Impl::Impl(ControlSystemConfig cfg)
+    : config(std::move(validated(cfg))),
+      rng(config.seed),
+      model(model_shape(config), config.trainer, rl::WireFitter(config.smoothing, config.interpolation_k),
+            update_config(config), config.spread_initial_wires, rng),
+      replay(config.replay_capacity, config.state_dims, config.action_dims()),
+      search(config.hidden_layers.empty() ? 0.0 : static_cast<double>(config.hidden_layers.front()),
+             static_cast<double>(config.initial_wires())) {
+  const auto dims = static_cast<Eigen::Index>(config.action_dims());
+  action_low.resize(dims);
+  action_span.resize(dims);
+  for (Eigen::Index d = 0; d < dims; ++d) {
+    action_low[d] = static_cast<Scalar>(config.action_min[static_cast<std::size_t>(d)]);
+    action_span[d] = static_cast<Scalar>(config.action_max[static_cast<std::size_t>(d)] -
+                                         config.action_min[static_cast<std::size_t>(d)]);
+  }
+  candidates.random = config.random_candidates;
+  candidates.local = config.local_candidates;
+  candidates.local_spread = static_cast<Scalar>(config.local_spread);
+  spsa.min_hidden = config.min_hidden;
+  spsa.max_hidden = config.max_hidden;
+  spsa.min_wires = config.min_wires;
+  spsa.max_wires = config.max_wires;
+  spsa.gain = config.spsa_gain;
+  spsa.perturbation = config.spsa_perturbation;
+  spsa.sample = config.spsa_sample;
+  spsa.epochs = config.spsa_epochs;
+  pending_state = Vector::Zero(static_cast<Eigen::Index>(config.state_dims));
+  pending_action = Vector::Zero(dims);
+  state_buffer = pending_state;
+  next_state_buffer = pending_state;
+  refresh_temperature();
+}
+
+void ControlSystem::Impl::refresh_temperature() {
+  // §3.3: T proportional to the uncertainty, kept between a floor (continued exploration, so the
+  // robot can be retrained) and a ceiling; or the paper's constant when not adaptive.
+  temperature = config.adaptive_temperature
+                    ? std::clamp(config.temperature_scale * uncertainty, config.temperature_floor,
+                                 config.temperature_ceiling)
+                    : config.fixed_temperature;
+}
+
+std::vector<double> ControlSystem::Impl::denormalise(const Vector& action) const {
+  std::vector<double> out(static_cast<std::size_t>(action.size()));
+  for (Eigen::Index d = 0; d < action.size(); ++d) {
+    const double a = static_cast<double>(action_low[d] + (action[d] + 1) / 2 * action_span[d]);
+    out[static_cast<std::size_t>(d)] =
+        std::clamp(a, config.action_min[static_cast<std::size_t>(d)],
+                   config.action_max[static_cast<std::size_t>(d)]);
+  }
+  return out;
+}
+
+void ControlSystem::Impl::load_state(std::span<const double> state, Vector& into,
+                                     const char* what) const {
+  if (state.size() != config.state_dims) {
+    throw std::invalid_argument(std::string("ControlSystem: ") + what + " has " +
+                                std::to_string(state.size()) + " values, expected " +
+                                std::to_string(config.state_dims));
+  }
+  for (std::size_t i = 0; i < state.size(); ++i) {
+    if (!std::isfinite(state[i])) {
+      throw std::invalid_argument(std::string("ControlSystem: ") + what + "[" + std::to_string(i) +
+                                  "] is not finite");
+    }
+  }
+  for (std::size_t i = 0; i < state.size(); ++i) {
+    into[static_cast<Eigen::Index>(i)] = static_cast<Scalar>(state[i]);
+  }
+}
+
+std::size_t ControlSystem::Impl::replays_for_uncertainty() const {
+  // §3.4: the number of replayed experiences is inversely proportional to the uncertainty.
+  const double wanted = config.replay_scale / std::max(uncertainty, 1e-12);
+  return static_cast<std::size_t>(std::clamp(wanted, static_cast<double>(config.replay_min),
+                                             static_cast<double>(config.replay_max)));
+}
+
+void ControlSystem::Impl::replay_experiences() {
+  const std::size_t count = replays_for_uncertainty();
+  for (std::size_t i = 0; i < count; ++i) {
+    const rl::ExperienceView x = replay.at_age(replay.sample_age(rng, config.replay_half_life));
+    model.update(x.state, x.action, x.reward, x.next_state);
+  }
+}
+
+ControlSystem::ControlSystem(ControlSystemConfig config)
+    : impl_(std::make_unique<Impl>(std::move(config))) {}
+ControlSystem::ControlSystem(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+ControlSystem::~ControlSystem() = default;
+ControlSystem::ControlSystem(const ControlSystem& other)
+    : impl_(std::make_unique<Impl>(*other.impl_)) {}
+ControlSystem& ControlSystem::operator=(const ControlSystem& other) {
+  if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
+  return *this;
+}
+ControlSystem::ControlSystem(ControlSystem&& other) noexcept = default;
+ControlSystem& ControlSystem::operator=(ControlSystem&& other) noexcept = default;
+
+std::vector<double> ControlSystem::choose_action(std::span<const double> state) {
+  Impl& m = *impl_;
+  m.load_state(state, m.state_buffer, "state");
+  const auto wires = m.model.wires(m.state_buffer, m.query_workspace);
+  const Vector& action = m.selector.select(wires, m.model.fitter(),
+                                           static_cast<Scalar>(m.temperature), m.candidates, m.rng);
+  m.pending_state = m.state_buffer;
+  m.pending_action = action;
+  m.pending = true;
+  return m.denormalise(action);
+}
+
+std::vector<double> ControlSystem::best_action(std::span<const double> state) const {
+  const Impl& m = *impl_;
+  Vector& s = m.query_action;  // scratch reused for the state, then the action
+  s.resize(static_cast<Eigen::Index>(m.config.state_dims));
+  m.load_state(state, s, "state");
+  const auto wires = m.model.wires(s, m.query_workspace);
+  rl::greedy_action(wires, s);
+  return m.denormalise(s);
+}
+
+void ControlSystem::reward(double reward, std::span<const double> new_state) {
+  Impl& m = *impl_;
+  if (!m.pending) {
+    throw std::invalid_argument("ControlSystem: reward() called with no action pending; call "
+                                "choose_action() first");
+  }
+  if (!std::isfinite(reward)) throw std::invalid_argument("ControlSystem: reward is not finite");
+  m.load_state(new_state, m.next_state_buffer, "new_state");
+
+  const auto r = static_cast<Scalar>(reward);
+  m.uncertainty = m.model.update(m.pending_state, m.pending_action, r, m.next_state_buffer);
+  m.refresh_temperature();
+  m.pending = false;
+  ++m.rewards;
+  if (m.config.experience_replay) {
+    m.replay.push(m.pending_state, m.pending_action, r, m.next_state_buffer);
+    m.replay_experiences();
+  } else if (m.config.architecture_search) {
+    m.replay.push(m.pending_state, m.pending_action, r, m.next_state_buffer);  // J's sample
+  }
+  if (m.config.architecture_search && m.rewards % m.config.architecture_interval == 0) {
+    if (m.search.step(m.model, m.replay, m.rng, m.spsa)) ++m.architecture_changes;
+  }
+}
+
+void ControlSystem::reset() {
+  ControlSystemConfig config = impl_->config;
+  impl_ = std::make_unique<Impl>(std::move(config));
+}
+
+LearnerStats ControlSystem::stats() const {
+  const Impl& m = *impl_;
+  LearnerStats s;
+  s.uncertainty = m.uncertainty;
+  s.temperature = m.temperature;
+  s.hidden_neurons = m.model.network().hidden_neurons();
+  s.wires = m.model.wire_count();
+  s.replay_size = m.replay.size();
+  s.rewards = m.rewards;
+  s.architecture_changes = m.architecture_changes;
+  return s;
+}
+
+double ControlSystem::uncertainty() const { return impl_->uncertainty; }
+double ControlSystem::temperature() const { return impl_->temperature; }
+const ControlSystemConfig& ControlSystem::config() const { return impl_->config; }
+
+}  // namespace fido

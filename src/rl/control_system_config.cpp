@@ -1,0 +1,85 @@
+// ControlSystemConfig::validate: every rule, with the field and the bad value in the message.
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "fido/control_system.h"
+
+namespace fido {
+namespace {
+
+[[noreturn]] void bad(const std::string& field, const std::string& value, const char* rule) {
+  throw std::invalid_argument("ControlSystemConfig." + field + " = " + value + ": " + rule);
+}
+
+void require(bool ok, const char* field, double value, const char* rule) {
+  if (!ok) bad(field, std::to_string(value), rule);
+}
+
+}  // namespace
+
+void ControlSystemConfig::validate() const {
+  require(state_dims > 0, "state_dims", static_cast<double>(state_dims), "must be > 0");
+  if (action_min.empty()) bad("action_min", "{}", "the action box must have at least one dimension");
+  if (action_min.size() != action_max.size()) {
+    bad("action_max", std::to_string(action_max.size()) + " entries",
+        "must have as many entries as action_min");
+  }
+  for (std::size_t d = 0; d < action_min.size(); ++d) {
+    const std::string i = "[" + std::to_string(d) + "]";
+    if (!std::isfinite(action_min[d])) bad("action_min" + i, std::to_string(action_min[d]), "must be finite");
+    if (!std::isfinite(action_max[d])) bad("action_max" + i, std::to_string(action_max[d]), "must be finite");
+    if (!(action_min[d] < action_max[d])) {
+      bad("action_max" + i, std::to_string(action_max[d]), "must be greater than action_min");
+    }
+  }
+  for (std::size_t l = 0; l < hidden_layers.size(); ++l) {
+    if (hidden_layers[l] < min_hidden || hidden_layers[l] > max_hidden) {
+      bad("hidden_layers[" + std::to_string(l) + "]", std::to_string(hidden_layers[l]),
+          "must lie in [min_hidden, max_hidden]");
+    }
+  }
+  require(min_hidden >= 1 && min_hidden <= max_hidden, "min_hidden", static_cast<double>(min_hidden),
+          "must be >= 1 and <= max_hidden");
+  require(min_wires >= 1 && min_wires <= max_wires, "min_wires", static_cast<double>(min_wires),
+          "must be >= 1 and <= max_wires");
+  const auto w = static_cast<double>(initial_wires());
+  require(w >= static_cast<double>(min_wires) && w <= static_cast<double>(max_wires), "wires", w,
+          "must lie in [min_wires, max_wires]");
+  if (!nn::is_valid_activation(static_cast<std::uint8_t>(hidden_activation))) {
+    bad("hidden_activation", std::to_string(static_cast<int>(hidden_activation)), "unknown activation");
+  }
+  trainer.validate();
+  require(std::isfinite(smoothing) && smoothing >= 0, "smoothing", smoothing, "must be >= 0");
+  require(std::isfinite(interpolation_k) && interpolation_k > 0, "interpolation_k", interpolation_k,
+          "must be > 0");
+  require(learning_rate > 0 && learning_rate <= 1, "learning_rate", learning_rate, "must be in (0, 1]");
+  require(discount >= 0 && discount < 1, "discount", discount, "must be in [0, 1)");
+  require(std::isfinite(wire_step_size) && wire_step_size > 0, "wire_step_size", wire_step_size,
+          "must be > 0");
+  require(network_steps >= 1, "network_steps", static_cast<double>(network_steps), "must be >= 1");
+  require(std::isfinite(temperature_scale) && temperature_scale > 0, "temperature_scale",
+          temperature_scale, "must be > 0");
+  require(std::isfinite(temperature_floor) && temperature_floor > 0, "temperature_floor",
+          temperature_floor, "must be > 0");
+  require(std::isfinite(temperature_ceiling) && temperature_ceiling >= temperature_floor,
+          "temperature_ceiling", temperature_ceiling, "must be >= temperature_floor");
+  require(std::isfinite(fixed_temperature) && fixed_temperature > 0, "fixed_temperature",
+          fixed_temperature, "must be > 0");
+  require(std::isfinite(local_spread) && local_spread >= 0, "local_spread", local_spread, "must be >= 0");
+  require(replay_capacity >= 1, "replay_capacity", static_cast<double>(replay_capacity), "must be >= 1");
+  require(std::isfinite(replay_half_life) && replay_half_life > 0, "replay_half_life",
+          replay_half_life, "must be > 0");
+  require(std::isfinite(replay_scale) && replay_scale > 0, "replay_scale", replay_scale, "must be > 0");
+  require(replay_min <= replay_max, "replay_min", static_cast<double>(replay_min),
+          "must be <= replay_max");
+  require(architecture_interval >= 1, "architecture_interval",
+          static_cast<double>(architecture_interval), "must be >= 1");
+  require(std::isfinite(spsa_gain) && spsa_gain > 0, "spsa_gain", spsa_gain, "must be > 0");
+  require(std::isfinite(spsa_perturbation) && spsa_perturbation >= 1, "spsa_perturbation",
+          spsa_perturbation, "must be >= 1 (units of neurons and wires)");
+  require(spsa_sample >= 2, "spsa_sample", static_cast<double>(spsa_sample), "must be >= 2");
+  require(spsa_epochs >= 1, "spsa_epochs", static_cast<double>(spsa_epochs), "must be >= 1");
+}
+
+}  // namespace fido

@@ -1,0 +1,50 @@
+// The state behind fido::ControlSystem (internal).
+#pragma once
+
+#include <cstdint>
+
+#include "fido/control_system.h"
+#include "rl/action_selection.h"
+#include "rl/architecture_search.h"
+#include "rl/replay_memory.h"
+#include "rl/wire_fit_q.h"
+
+namespace fido {
+
+struct ControlSystem::Impl {
+  explicit Impl(ControlSystemConfig config);
+
+  // Everything that a model file restores --------------------------------------------------
+  ControlSystemConfig config;
+  Rng rng;
+  rl::WireFitQ model;
+  rl::ReplayMemory replay;
+  rl::ArchitectureSearch search;
+  double uncertainty = 1.0;  // §3.2; starts high so that a new learner explores
+  double temperature = 1.0;
+  std::uint64_t rewards = 0;
+  std::uint64_t architecture_changes = 0;
+  bool pending = false;  // choose_action() called, reward() not yet
+  Vector pending_state;
+  Vector pending_action;  // normalised
+
+  // Derived from the config --------------------------------------------------------------------
+  Vector action_low, action_span;  // a = low + (a_n + 1) / 2 · span
+  rl::CandidateConfig candidates;
+  rl::SpsaSettings spsa;
+
+  // Scratch ------------------------------------------------------------------------------------
+  rl::BoltzmannSelector selector;
+  Vector state_buffer, next_state_buffer;
+  mutable nn::Network::Workspace query_workspace;
+  mutable Vector query_action;
+
+  void refresh_temperature();
+  std::vector<double> denormalise(const Vector& action) const;
+  // Copies and checks a state; throws std::invalid_argument without changing anything.
+  void load_state(std::span<const double> state, Vector& into, const char* what) const;
+  std::size_t replays_for_uncertainty() const;
+  void replay_experiences();
+};
+
+}  // namespace fido
