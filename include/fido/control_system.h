@@ -42,12 +42,15 @@ struct ControlSystemConfig {
   std::vector<std::size_t> hidden_layers = {12};  // initial neurons per hidden layer
   nn::Activation hidden_activation = nn::Activation::tanh;
   std::size_t wires = 0;  // initial wire count; 0 picks 2 * action_dims + 2
-  nn::TrainerConfig trainer = {};  // Adadelta, as in the paper
+  // Adam with step 0.01. The paper's Adadelta (trainer.kind = adadelta, learning_rate = 1) is one
+  // switch away; measured on the toy tasks of tests/rl/learning_test.cpp it needs several times
+  // more rewards, because its unit-free step starts near sqrt(epsilon). See docs/algorithm.md.
+  nn::TrainerConfig trainer = {nn::TrainerKind::adam, 0.01};
 
   // --- Wire fitting and the Q update (Eq. 3, 4, 6) -------------------------------------------
   double smoothing = 0.01;        // c in Eq. 4
   double interpolation_k = 1e-4;  // k in Eq. 4
-  double learning_rate = 0.95;    // α in Eq. 3, in (0, 1]
+  double learning_rate = 1.0;     // α in Eq. 3, in (0, 1]; the wire step and trainer smooth instead
   double discount = 0.2;          // γ in Eq. 3, in [0, 1)
   std::size_t wire_steps = 8;     // gradient-descent steps on Eq. 6 per update
   double wire_step_size = 0.5;    // their step size (normalised action units)
@@ -58,7 +61,7 @@ struct ControlSystemConfig {
   // when adaptive; otherwise fixed_temperature (the paper's constant T ≈ 0.15).
   bool adaptive_temperature = true;
   double temperature_scale = 10.0;
-  double temperature_floor = 0.01;  // keeps a little exploration for retraining
+  double temperature_floor = 0.08;  // keeps some exploration, so the robot can be retrained
   double temperature_ceiling = 1.0;
   double fixed_temperature = 0.15;
   // Boltzmann candidates: the wires' actions, plus uniform draws from the box, plus Gaussian
@@ -73,17 +76,17 @@ struct ControlSystemConfig {
   double replay_half_life = 64.0;     // sampling weight halves every this many newer experiences
   // Replays per reward = clamp(replay_scale / uncertainty, replay_min, replay_max).
   double replay_scale = 0.01;
-  std::size_t replay_min = 4;
-  std::size_t replay_max = 24;
+  std::size_t replay_min = 16;
+  std::size_t replay_max = 64;
 
   // --- Dynamic architecture (§3.5, Eq. 8-10) --------------------------------------------------
   bool architecture_search = true;
-  std::size_t architecture_interval = 50;  // rewards between SPSA steps
+  std::size_t architecture_interval = 100;  // rewards between SPSA steps
   std::size_t min_hidden = 4, max_hidden = 32;  // neurons per hidden layer
   std::size_t min_wires = 2, max_wires = 16;
   double spsa_gain = 4.0;           // a in Eq. 8 (a_n = a / (n + 1)^0.602; J is relative)
   double spsa_perturbation = 2.0;   // c in Eq. 9 (c_n = c / (n + 1)^0.101), in units
-  std::size_t spsa_sample = 16;     // experiences for J (trained on one half, scored on the other)
+  std::size_t spsa_sample = 32;     // experiences for J (trained on one half, scored on the other)
   std::size_t spsa_epochs = 2;      // brief training passes before scoring
 
   // --- Fido additions (switchable; see docs/algorithm.md) -------------------------------------

@@ -29,7 +29,7 @@ struct DiscreteQLearnerConfig {
 
   std::vector<std::size_t> hidden_layers = {12};
   nn::Activation hidden_activation = nn::Activation::tanh;
-  nn::TrainerConfig trainer = {};  // the same default trainer as Fido
+  nn::TrainerConfig trainer = {nn::TrainerKind::adam, 0.01};  // the same default as Fido
 
   double learning_rate = 0.95;  // α in Eq. 3, in (0, 1]
   double discount = 0.2;        // γ in Eq. 3, in [0, 1)

@@ -43,7 +43,10 @@ Network::Network(const NetworkShape& shape, Rng& rng)
 }
 
 const Vector& Network::forward(const Eigen::Ref<const Vector>& input, Workspace& ws) const {
-  FIDO_ASSERT(input.size() == static_cast<Eigen::Index>(inputs()));
+  if (input.size() != static_cast<Eigen::Index>(inputs())) {
+    throw std::invalid_argument("Network: input has " + std::to_string(input.size()) +
+                                " values, expected " + std::to_string(inputs()));
+  }
   const std::size_t layers = params_.layer_count();
   ws.activations.resize(layers + 1);
   ws.activations[0] = input;

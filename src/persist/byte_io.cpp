@@ -3,6 +3,7 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "fido/errors.h"
 
@@ -114,6 +115,12 @@ Vector ByteReader::vector(std::string_view what) {
 Matrix ByteReader::matrix(std::string_view what) {
   const std::size_t rows = count(0, what);
   const std::size_t cols = count(0, what);
+  // An empty matrix has no entries to bound its other dimension, but Eigen must still index it.
+  constexpr auto kMaxDim = static_cast<std::size_t>(std::numeric_limits<Eigen::Index>::max());
+  if (rows > kMaxDim || cols > kMaxDim) {
+    fail(std::string(what) + " claims " + std::to_string(rows) + " x " + std::to_string(cols) +
+         " entries, more than any matrix can have");
+  }
   if (rows != 0 && cols > remaining() / 8 / rows) {
     fail(std::string(what) + " claims " + std::to_string(rows) + " x " + std::to_string(cols) +
          " entries, more than the remaining bytes can hold");

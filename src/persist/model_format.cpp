@@ -159,6 +159,12 @@ void write_file_atomically(const std::filesystem::path& file, std::span<const st
 }
 
 std::vector<std::uint8_t> read_file(const std::filesystem::path& file) {
+  // A folder opens as a stream on POSIX, and its "size" can be absurd (ext4 reports 2^63 - 1).
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) {
+    errno = EISDIR;
+    io_fail(file, "cannot read");
+  }
   std::ifstream in(file, std::ios::binary);
   if (!in) io_fail(file, "cannot open");
   in.seekg(0, std::ios::end);

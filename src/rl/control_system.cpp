@@ -46,12 +46,9 @@ ControlSystem::Impl::Impl(ControlSystemConfig cfg)
       search(config.hidden_layers.empty() ? 0.0 : static_cast<double>(config.hidden_layers.front()),
              static_cast<double>(config.initial_wires())) {
   const auto dims = static_cast<Eigen::Index>(config.action_dims());
-  action_low.resize(dims);
-  action_span.resize(dims);
-  for (Eigen::Index d = 0; d < dims; ++d) {
-    action_low[d] = static_cast<Scalar>(config.action_min[static_cast<std::size_t>(d)]);
-    action_span[d] = static_cast<Scalar>(config.action_max[static_cast<std::size_t>(d)] -
-                                         config.action_min[static_cast<std::size_t>(d)]);
+  for (std::size_t d = 0; d < config.action_dims(); ++d) {
+    action_centre.push_back(config.action_max[d] / 2 + config.action_min[d] / 2);
+    action_half_width.push_back(config.action_max[d] / 2 - config.action_min[d] / 2);
   }
   candidates.random = config.random_candidates;
   candidates.local = config.local_candidates;
@@ -83,10 +80,11 @@ void ControlSystem::Impl::refresh_temperature() {
 std::vector<double> ControlSystem::Impl::denormalise(const Vector& action) const {
   std::vector<double> out(static_cast<std::size_t>(action.size()));
   for (Eigen::Index d = 0; d < action.size(); ++d) {
-    const double a = static_cast<double>(action_low[d] + (action[d] + 1) / 2 * action_span[d]);
-    out[static_cast<std::size_t>(d)] =
-        std::clamp(a, config.action_min[static_cast<std::size_t>(d)],
-                   config.action_max[static_cast<std::size_t>(d)]);
+    // A model that has diverged must still command something inside the box: the centre.
+    const auto i = static_cast<std::size_t>(d);
+    const double unit = std::isfinite(action[d]) ? static_cast<double>(action[d]) : 0.0;
+    const double a = action_centre[i] + unit * action_half_width[i];
+    out[i] = std::clamp(a, config.action_min[i], config.action_max[i]);
   }
   return out;
 }
@@ -111,7 +109,8 @@ void ControlSystem::Impl::load_state(std::span<const double> state, Vector& into
 
 std::size_t ControlSystem::Impl::replays_for_uncertainty() const {
   // §3.4: the number of replayed experiences is inversely proportional to the uncertainty.
-  const double wanted = config.replay_scale / std::max(uncertainty, 1e-12);
+  if (!(uncertainty > 0)) return config.replay_max;  // also catches NaN
+  const double wanted = config.replay_scale / uncertainty;
   return static_cast<std::size_t>(std::clamp(wanted, static_cast<double>(config.replay_min),
                                              static_cast<double>(config.replay_max)));
 }

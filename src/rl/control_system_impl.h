@@ -29,7 +29,8 @@ struct ControlSystem::Impl {
   Vector pending_action;  // normalised
 
   // Derived from the config --------------------------------------------------------------------
-  Vector action_low, action_span;  // a = low + (a_n + 1) / 2 · span
+  // a = centre + a_n · half_width, both computed as max/2 ± min/2 so that no finite box overflows.
+  std::vector<double> action_centre, action_half_width;
   rl::CandidateConfig candidates;
   rl::SpsaSettings spsa;
 

@@ -1,6 +1,7 @@
 #include "rl/replay_memory.h"
 
 #include <cmath>
+#include <numbers>
 
 #include "fido/assert.h"
 
@@ -36,11 +37,12 @@ ExperienceView ReplayMemory::at_age(std::size_t age) const {
 
 std::size_t ReplayMemory::sample_age(Rng& rng, double half_life) const {
   FIDO_ASSERT(size_ > 0);
-  // P(j) ∝ λ^j with λ = 2^(-1/h); truncated CDF F(j) = (1 - λ^(j+1)) / (1 - λ^n).
-  const double lambda = std::exp2(-1.0 / half_life);
-  const double tail = 1.0 - std::pow(lambda, static_cast<double>(size_));
+  // P(j) ∝ λ^j with λ = 2^(-1/h); truncated CDF F(j) = (1 - λ^(j+1)) / (1 - λ^n). Works in ln λ:
+  // for a half-life beyond ~1e16, λ itself rounds to 1 and 1 - λ^n to 0 (then 0/0 below).
+  const double log_lambda = -std::numbers::ln2 / half_life;
+  const double tail = -std::expm1(log_lambda * static_cast<double>(size_));
   const double u = rng.uniform();
-  const double j = std::floor(std::log1p(-u * tail) / std::log(lambda));
+  const double j = std::floor(std::log1p(-u * tail) / log_lambda);
   const auto age = static_cast<std::size_t>(j < 0 ? 0 : j);
   return age < size_ ? age : size_ - 1;
 }

@@ -121,6 +121,8 @@ double WireFitQ::update(const Eigen::Ref<const Vector>& state, const Eigen::Ref<
   // Eq. 3: Q(s,a) ← (1-α) Q(s,a) + α (R + γ max Q(s', ·))
   const Scalar target = (Scalar(1) - update_.learning_rate) * q +
                         update_.learning_rate * (reward + update_.discount * future);
+  // A diverged or poisoned model must not spread NaN into the weights: skip such an update.
+  if (!std::isfinite(target) || !old_wires_.allFinite()) return 0.0;
   new_wires_ = old_wires_;
   descend_wires(action, target, new_wires_);
   fit_network(state, new_wires_);

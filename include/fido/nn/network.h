@@ -38,7 +38,8 @@ class Network {
   // zero inputs, zero outputs or a zero-width hidden layer.
   Network(const NetworkShape& shape, Rng& rng);
 
-  // Runs the network on `input` (size inputs()). The result lives in `ws` until its next use.
+  // Runs the network on `input`. The result lives in `ws` until its next use. Throws
+  // std::invalid_argument when input.size() != inputs().
   const Vector& forward(const Eigen::Ref<const Vector>& input, Workspace& ws) const;
 
   // Given `ws` from forward() and dLoss/dOutput, *adds* dLoss/dParameters into `gradient`, which

@@ -1,0 +1,262 @@
+// Micro-benchmarks of the two learners' per-step cost: choose_action() and reward().
+//
+// What is measured, and how
+// -------------------------
+// Every benchmark first warms a fresh learner up with kWarmup choose_action() + reward() steps on
+// a learnable task (below), outside the timed loop, so that replay memory is populated and the
+// architecture search has already run a few SPSA steps. The timed loop then keeps running the
+// same task, so the learner stays in its steady state: each reward() still trains the network,
+// replays past experiences and, every `architecture_interval` (50) rewards, runs an architecture
+// search step. Those slow calls are part of the average. At the default --benchmark_min_time of
+// 0.5 s a reward() of up to 1 ms still runs 500 times per repetition, i.e. at least 10 search
+// steps; the counter search_steps reports how many the timed loop actually contained.
+//
+// Three benchmarks per learner and shape:
+//   *_Choose     choose_action() alone, timed by the library. Calling it repeatedly without reward()
+//                is allowed: it only replaces the pending action.
+//   *_Reward     reward() alone. Each iteration needs a pending action, so choose_action() runs
+//                untimed first and reward() alone is timed with std::chrono::steady_clock
+//                (UseManualTime). PauseTiming()/ResumeTiming() would do the same job but cost far
+//                more than a clock read and add noise; a steady_clock read is ~20 ns against a
+//                reward() of tens of microseconds or more. The per-call times are also kept, and
+//                the counters p50_us / p99_us / max_us give their distribution within the run
+//                (the reported time is the mean, which includes the architecture-search calls).
+//                These are wall-clock times, so on a shared machine they include preemption (the
+//                multi-millisecond max_us values are mostly scheduler time slices). The counter
+//                cpu_us is the mean thread CPU time of reward() alone (CLOCK_THREAD_CPUTIME_ID,
+//                a ~0.2 us syscall per read), which is robust to other load on the machine.
+//   *_Step       choose_action() + reward() as one timed pair, with no manual clock at all: a
+//                cross-check, Step - Choose should agree with Reward.
+// Counters hidden / wires / uncertainty / replay show the learner's state at the end of the run;
+// search_steps counts the architecture-search steps (every 50th reward) inside the timed loop.
+//
+// Shapes (Args: state_dims, action_dims; every action dimension's box is [0, 1]):
+//   {1, 1}   the default config (state_dims 1, action box [0, 1], everything else default)
+//   {4, 1}, {16, 1}   state dimensions 1, 4, 16 with one action dimension
+//   {4, 2}, {4, 4}    action dimensions 1, 2, 4 with four state dimensions
+// The DiscreteQLearner baseline uses a 5-level grid over the same box (fido::action_grid), i.e.
+// 5^action_dims discrete actions.
+//
+// Suggested run:
+//   fido_bench_micro --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <ctime>
+#include <span>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include <fido/fido.h>
+
+namespace {
+
+constexpr std::size_t kWarmup = 300;       // steps before timing starts
+constexpr std::size_t kStatePool = 1024;   // pre-drawn random states, cycled through
+
+// A learnable task, so that uncertainty, exploration temperature and the number of replays per
+// reward settle as they would in real use (a random reward would keep uncertainty high and the
+// replay count at its minimum, which flatters reward()). Action j should copy state[j % dims];
+// states lie in [0, 1] like the action box. Reward in [-1, 1].
+double task_reward(std::span<const double> state, std::span<const double> action) {
+  double error = 0.0;
+  for (std::size_t j = 0; j < action.size(); ++j) error += std::abs(action[j] - state[j % state.size()]);
+  return 1.0 - 2.0 * error / static_cast<double>(action.size());
+}
+
+// This thread's CPU time in seconds (0 where the clock is missing).
+double thread_cpu_seconds() {
+#if defined(CLOCK_THREAD_CPUTIME_ID)
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+#else
+  return 0.0;
+#endif
+}
+
+// Random states in [0, 1]^dims from fido::Rng, drawn before timing.
+class StatePool {
+ public:
+  StatePool(std::size_t dims, std::uint64_t seed) : dims_(dims), values_(dims * kStatePool) {
+    fido::Rng rng(seed);
+    for (double& v : values_) v = rng.uniform();
+  }
+  std::span<const double> next() {
+    const std::span<const double> s(values_.data() + index_ * dims_, dims_);
+    index_ = (index_ + 1) % kStatePool;
+    return s;
+  }
+
+ private:
+  std::size_t dims_;
+  std::vector<double> values_;
+  std::size_t index_ = 0;
+};
+
+struct Shape {
+  std::size_t state_dims;
+  std::size_t action_dims;
+};
+
+Shape shape_of(const benchmark::State& st) {
+  return {static_cast<std::size_t>(st.range(0)), static_cast<std::size_t>(st.range(1))};
+}
+
+fido::ControlSystem make_control_system(Shape shape) {
+  fido::ControlSystemConfig config;  // defaults otherwise
+  config.state_dims = shape.state_dims;
+  config.action_min.assign(shape.action_dims, 0.0);
+  config.action_max.assign(shape.action_dims, 1.0);
+  config.seed = 1;
+  return fido::ControlSystem(config);
+}
+
+fido::DiscreteQLearner make_discrete(Shape shape) {
+  const std::vector<double> lo(shape.action_dims, 0.0), hi(shape.action_dims, 1.0);
+  fido::DiscreteQLearnerConfig config;  // defaults otherwise
+  config.state_dims = shape.state_dims;
+  config.actions = fido::action_grid(lo, hi, 5);
+  config.seed = 1;
+  return fido::DiscreteQLearner(config);
+}
+
+// One step of the task: choose for `state`, reward it, observe `next`. Returns the next state.
+std::span<const double> step(fido::Learner& learner, StatePool& pool, std::span<const double> state) {
+  const std::vector<double> action = learner.choose_action(state);
+  const std::span<const double> next = pool.next();
+  learner.reward(task_reward(state, action), next);
+  return next;
+}
+
+std::span<const double> warm_up(fido::Learner& learner, StatePool& pool) {
+  std::span<const double> state = pool.next();
+  for (std::size_t i = 0; i < kWarmup; ++i) state = step(learner, pool, state);
+  return state;
+}
+
+template <typename LearnerT>
+void report_state(benchmark::State& st, const LearnerT& learner, std::uint64_t rewards_before) {
+  const fido::LearnerStats s = learner.stats();
+  if constexpr (std::is_same_v<LearnerT, fido::ControlSystem>) {
+    if (learner.config().architecture_search) {
+      const std::uint64_t interval = learner.config().architecture_interval;
+      st.counters["search_steps"] = static_cast<double>(s.rewards / interval - rewards_before / interval);
+    }
+  }
+  st.counters["hidden"] = static_cast<double>(s.hidden_neurons);
+  st.counters["wires"] = static_cast<double>(s.wires);
+  st.counters["uncertainty"] = s.uncertainty;
+  st.counters["replay"] = static_cast<double>(s.replay_size);
+}
+
+template <typename MakeLearner>
+void bench_choose(benchmark::State& st, MakeLearner make) {
+  auto learner = make(shape_of(st));
+  StatePool pool(shape_of(st).state_dims, 42);
+  warm_up(learner, pool);
+  const std::uint64_t rewards_before = learner.stats().rewards;
+  for (auto _ : st) {
+    std::vector<double> action = learner.choose_action(pool.next());
+    benchmark::DoNotOptimize(action.data());
+    benchmark::ClobberMemory();
+  }
+  report_state(st, learner, rewards_before);
+}
+
+template <typename MakeLearner>
+void bench_reward(benchmark::State& st, MakeLearner make) {
+  using Clock = std::chrono::steady_clock;
+  auto learner = make(shape_of(st));
+  StatePool pool(shape_of(st).state_dims, 42);
+  std::span<const double> state = warm_up(learner, pool);
+  const std::uint64_t rewards_before = learner.stats().rewards;
+  std::vector<double> per_call_us;
+  per_call_us.reserve(1 << 16);
+  double cpu_seconds = 0.0;
+  for (auto _ : st) {
+    const std::vector<double> action = learner.choose_action(state);  // untimed: the pending action
+    const std::span<const double> next = pool.next();
+    const double r = task_reward(state, action);
+    const double cpu_start = thread_cpu_seconds();
+    const auto start = Clock::now();
+    learner.reward(r, next);
+    const auto stop = Clock::now();
+    cpu_seconds += thread_cpu_seconds() - cpu_start;
+    const double seconds = std::chrono::duration<double>(stop - start).count();
+    st.SetIterationTime(seconds);
+    per_call_us.push_back(seconds * 1e6);
+    state = next;
+  }
+  if (!per_call_us.empty()) {
+    std::sort(per_call_us.begin(), per_call_us.end());
+    const auto at = [&](double q) {
+      return per_call_us[static_cast<std::size_t>(q * static_cast<double>(per_call_us.size() - 1))];
+    };
+    st.counters["p50_us"] = at(0.5);
+    st.counters["p99_us"] = at(0.99);
+    st.counters["max_us"] = per_call_us.back();
+    st.counters["cpu_us"] = cpu_seconds * 1e6 / static_cast<double>(per_call_us.size());
+  }
+  report_state(st, learner, rewards_before);
+}
+
+template <typename MakeLearner>
+void bench_step(benchmark::State& st, MakeLearner make) {
+  auto learner = make(shape_of(st));
+  StatePool pool(shape_of(st).state_dims, 42);
+  std::span<const double> state = warm_up(learner, pool);
+  const std::uint64_t rewards_before = learner.stats().rewards;
+  for (auto _ : st) {
+    state = step(learner, pool, state);
+    benchmark::ClobberMemory();
+  }
+  report_state(st, learner, rewards_before);
+}
+
+void BM_ControlSystem_Choose(benchmark::State& st) { bench_choose(st, make_control_system); }
+void BM_ControlSystem_Reward(benchmark::State& st) { bench_reward(st, make_control_system); }
+void BM_ControlSystem_Step(benchmark::State& st) { bench_step(st, make_control_system); }
+void BM_DiscreteQ_Choose(benchmark::State& st) { bench_choose(st, make_discrete); }
+void BM_DiscreteQ_Reward(benchmark::State& st) { bench_reward(st, make_discrete); }
+void BM_DiscreteQ_Step(benchmark::State& st) { bench_step(st, make_discrete); }
+
+void shapes(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"state_dims", "action_dims"});
+  b->Args({1, 1});   // the default config
+  b->Args({4, 1});   // state sweep 1, 4, 16 ...
+  b->Args({16, 1});
+  b->Args({4, 2});   // ... action sweep 1, 2, 4 (with {4, 1})
+  b->Args({4, 4});
+}
+
+BENCHMARK(BM_ControlSystem_Choose)->Apply(shapes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ControlSystem_Reward)->Apply(shapes)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ControlSystem_Step)->Apply(shapes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DiscreteQ_Choose)->Apply(shapes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DiscreteQ_Reward)->Apply(shapes)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DiscreteQ_Step)->Apply(shapes)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+#if defined(FIDO_SCALAR_FLOAT)
+  benchmark::AddCustomContext("fido_scalar", "float");
+#else
+  benchmark::AddCustomContext("fido_scalar", "double");
+#endif
+#if defined(FIDO_BENCH_BUILD_TYPE)
+  benchmark::AddCustomContext("fido_build_type", FIDO_BENCH_BUILD_TYPE);
+#endif
+  benchmark::AddCustomContext("warmup_steps", std::to_string(kWarmup));
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

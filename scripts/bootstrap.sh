@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Sets everything up on a fresh Debian 12 machine (as root) and runs the main job.
+#   1. installs the Debian packages the build needs (skipped when they are all present),
+#   2. configures and builds into build/ (Release),
+#   3. runs the main job: the README's first program, which trains Fido on the Flash task.
+# Environment: FIDO_BUILD_DIR (default build), FIDO_JOBS (default: number of cores),
+# FIDO_SKIP_MAIN=1 to stop after building.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(build-essential cmake git pkg-config libeigen3-dev libgtest-dev libgmock-dev
+          libbenchmark-dev libcli11-dev nlohmann-json3-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "bootstrap: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+build=${FIDO_BUILD_DIR:-build}
+jobs=${FIDO_JOBS:-$(nproc)}
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release
+cmake --build "$build" -j "$jobs"
+
+if [[ "${FIDO_SKIP_MAIN:-0}" != 1 ]]; then
+  "$build"/examples/fido_hello
+fi

@@ -1,0 +1,613 @@
+// The public ControlSystem API as a robot program uses it: calling conventions, the action box,
+// argument and config validation, stats(), reset(), copy and move.
+#include "fido/control_system.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "fido/learner.h"
+#include "fido/rng.h"
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+fido::ControlSystemConfig make_config(std::size_t state_dims, std::vector<double> action_min,
+                                      std::vector<double> action_max, std::uint64_t seed = 7) {
+  fido::ControlSystemConfig c;
+  c.state_dims = state_dims;
+  c.action_min = std::move(action_min);
+  c.action_max = std::move(action_max);
+  c.seed = seed;
+  return c;
+}
+
+fido::ControlSystemConfig small_config(std::uint64_t seed = 7) {
+  return make_config(2, {-1.0}, {1.0}, seed);
+}
+
+std::vector<double> random_state(fido::Rng& rng, std::size_t dims) {
+  std::vector<double> s(dims);
+  for (double& v : s) v = rng.uniform(-1.0, 1.0);
+  return s;
+}
+
+// The exact bit patterns, so that -0.0 != 0.0 and NaN == NaN of the same payload.
+std::vector<std::uint64_t> bits(const std::vector<double>& values) {
+  std::vector<std::uint64_t> out;
+  out.reserve(values.size());
+  for (double v : values) out.push_back(std::bit_cast<std::uint64_t>(v));
+  return out;
+}
+
+// What a learner did over a run of steps: every chosen and every greedy action, in order.
+struct Trace {
+  std::vector<std::vector<std::uint64_t>> chosen, best;
+};
+
+// Drives `learner` for `steps` choose_action/best_action/reward rounds with inputs drawn from
+// `input_seed`, so that two learners given the same seed see the same world.
+Trace drive(fido::Learner& learner, std::size_t state_dims, std::uint64_t input_seed, int steps) {
+  fido::Rng world(input_seed);
+  Trace t;
+  std::vector<double> state = random_state(world, state_dims);
+  for (int i = 0; i < steps; ++i) {
+    t.chosen.push_back(bits(learner.choose_action(state)));
+    t.best.push_back(bits(learner.best_action(state)));
+    const double r = world.uniform(-1.0, 1.0);
+    state = random_state(world, state_dims);
+    learner.reward(r, state);
+  }
+  return t;
+}
+
+void expect_same_trace(const Trace& a, const Trace& b) {
+  ASSERT_EQ(a.chosen.size(), b.chosen.size());
+  for (std::size_t i = 0; i < a.chosen.size(); ++i) {
+    ASSERT_EQ(a.chosen[i], b.chosen[i]) << "choose_action differs at step " << i;
+    ASSERT_EQ(a.best[i], b.best[i]) << "best_action differs at step " << i;
+  }
+}
+
+void expect_inside(const std::vector<double>& action, const fido::ControlSystemConfig& c,
+                   const char* what, int step) {
+  ASSERT_EQ(action.size(), c.action_min.size()) << what << " at step " << step;
+  for (std::size_t d = 0; d < action.size(); ++d) {
+    ASSERT_TRUE(action[d] >= c.action_min[d] && action[d] <= c.action_max[d])
+        << what << " at step " << step << ": action[" << d << "] = " << action[d]
+        << " is outside [" << c.action_min[d] << ", " << c.action_max[d] << "]";
+  }
+}
+
+// ------------------------------------------------------------------------------------------------
+// Calling conventions
+
+TEST(ControlSystemCalls, VectorSpanAndBracedListGiveTheSameActions) {
+  fido::ControlSystem by_vector(small_config());
+  fido::ControlSystem by_list(small_config());
+  fido::ControlSystem by_span(small_config());
+  const std::vector<double> s = {0.5, 0.2};
+  const std::vector<double> next = {-0.1, 0.3};
+  for (int i = 0; i < 5; ++i) {
+    const std::vector<double> a = by_vector.choose_action(s);
+    const std::vector<double> b = by_list.choose_action({0.5, 0.2});
+    const std::vector<double> c = by_span.choose_action(std::span<const double>(s));
+    ASSERT_EQ(a.size(), 1u);
+    EXPECT_EQ(bits(a), bits(b));
+    EXPECT_EQ(bits(a), bits(c));
+    EXPECT_EQ(bits(by_vector.best_action(s)), bits(by_list.best_action({0.5, 0.2})));
+    by_vector.reward(0.25, next);
+    by_list.reward(0.25, {-0.1, 0.3});
+    by_span.reward(0.25, std::span<const double>(next));
+  }
+  EXPECT_EQ(by_vector.stats().rewards, 5u);
+  EXPECT_EQ(by_vector.to_bytes(), by_list.to_bytes());
+  EXPECT_EQ(by_vector.to_bytes(), by_span.to_bytes());
+}
+
+TEST(ControlSystemCalls, WorkThroughLearnerReference) {
+  fido::ControlSystem direct(small_config());
+  fido::ControlSystem behind(small_config());
+  fido::Learner& learner = behind;
+  const std::vector<double> s = {0.5, 0.2};
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_EQ(bits(learner.choose_action({0.5, 0.2})), bits(direct.choose_action(s)));
+    EXPECT_EQ(bits(learner.best_action({0.5, 0.2})), bits(direct.best_action(s)));
+    learner.reward(-0.5, {0.1, 0.1});
+    direct.reward(-0.5, {0.1, 0.1});
+  }
+  const std::vector<double> v = {0.0, -0.7};
+  EXPECT_EQ(bits(learner.choose_action(v)), bits(direct.choose_action(v)));
+  EXPECT_EQ(bits(learner.best_action(v)), bits(direct.best_action(v)));
+  learner.reward(1.0, v);
+  direct.reward(1.0, v);
+  EXPECT_EQ(learner.stats().rewards, 6u);
+  EXPECT_EQ(behind.to_bytes(), direct.to_bytes());
+}
+
+TEST(ControlSystemCalls, BestActionChangesNothing) {
+  fido::ControlSystem cs(small_config());
+  drive(cs, 2, 3, 20);
+  const auto before = cs.to_bytes();
+  const auto first = cs.best_action({0.3, -0.3});
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(bits(cs.best_action({0.3, -0.3})), bits(first));
+  EXPECT_EQ(cs.to_bytes(), before);
+}
+
+// ------------------------------------------------------------------------------------------------
+// The action box
+
+struct Box {
+  const char* name;
+  std::vector<double> min, max;
+};
+
+class ControlSystemBox : public ::testing::TestWithParam<Box> {};
+
+TEST_P(ControlSystemBox, EveryActionLiesInsideTheBox) {
+  const Box& box = GetParam();
+  for (std::uint64_t seed : {1u, 2u}) {
+    fido::ControlSystemConfig c = make_config(3, box.min, box.max, seed);
+    c.architecture_interval = 25;  // let the architecture search change the model a few times
+    fido::ControlSystem cs(c);
+    fido::Rng world(100 + seed);
+    std::vector<double> state = random_state(world, 3);
+    for (int i = 0; i < 150; ++i) {
+      expect_inside(cs.choose_action(state), c, "choose_action", i);
+      expect_inside(cs.best_action(state), c, "best_action", i);
+      // States far outside the usual range as well: the box must hold whatever the network says.
+      const std::vector<double> far = {world.uniform(-50, 50), world.uniform(-1e3, 1e3), 0.0};
+      expect_inside(cs.best_action(far), c, "best_action(far)", i);
+      const double r = world.uniform(-1.0, 1.0);
+      state = random_state(world, 3);
+      cs.reward(r, state);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Boxes, ControlSystemBox,
+    ::testing::Values(Box{"Unit", {0.0}, {1.0}}, Box{"Asymmetric", {-3.0}, {100.0}},
+                      Box{"Negative", {-7.5}, {-7.25}}, Box{"Tiny", {1.0}, {1.0 + 1e-9}},
+                      Box{"TinyFarFromZero", {1e6}, {1e6 + 1e-6}}, Box{"Huge", {-1e12}, {1e15}},
+                      Box{"VeryHuge", {-1e300}, {1e300}},
+                      Box{"TwoDims", {-1.0, 0.0}, {1.0, 360.0}},
+                      Box{"ThreeDimsMixed", {-5.0, 1e-3, -1e9}, {-4.0, 2e-3, 1e9}},
+                      Box{"FourDims", {-1.0, -2.0, -3.0, 1e-12}, {1.0, 0.0, 300.0, 2e-12}}),
+    [](const ::testing::TestParamInfo<Box>& p) { return std::string(p.param.name); });
+
+// The box's width max - min overflows to infinity although both bounds are finite and valid.
+TEST(ControlSystemBoxEdge, ActionsStayInsideABoxWiderThanTheLargestDouble) {
+  const double big = std::numeric_limits<double>::max();
+  fido::ControlSystemConfig c = make_config(1, {-big}, {big}, 3);
+  fido::ControlSystem cs(c);
+  fido::Rng world(5);
+  for (int i = 0; i < 60; ++i) {
+    const std::vector<double> s = {world.uniform(-1, 1)};
+    expect_inside(cs.choose_action(s), c, "choose_action", i);
+    expect_inside(cs.best_action(s), c, "best_action", i);
+    cs.reward(world.uniform(-1, 1), {world.uniform(-1, 1)});
+  }
+}
+
+// A fresh learner explores at the ceiling temperature, so its actions must cover a good part of
+// the box, whatever the box's units. Widths are computed as max/2 - min/2 so that they cannot
+// overflow.
+double explored_fraction(const std::vector<double>& min, const std::vector<double>& max) {
+  fido::ControlSystemConfig c = make_config(1, min, max, 4);
+  c.experience_replay = false;
+  c.architecture_search = false;
+  fido::ControlSystem cs(c);
+  double lo = max[0], hi = min[0];
+  for (int i = 0; i < 100; ++i) {
+    const double a = cs.choose_action({0.0})[0];
+    lo = std::min(lo, a);
+    hi = std::max(hi, a);
+    cs.reward(0.0, {0.0});
+  }
+  return (hi / 2 - lo / 2) / (max[0] / 2 - min[0] / 2);
+}
+
+TEST(ControlSystemBoxEdge, ActionsSpreadOverTheBoxWhileExploring) {
+  EXPECT_GT(explored_fraction({10.0}, {20.0}), 0.2);
+  EXPECT_GT(explored_fraction({-3.0}, {100.0}), 0.2);
+  EXPECT_GT(explored_fraction({1e6}, {1e6 + 1e-3}), 0.2);
+  EXPECT_GT(explored_fraction({-1e300}, {1e300}), 0.2);
+}
+
+// Both bounds are finite and min < max, so validate() accepts the box, but max - min overflows
+// to infinity. Either the config is rejected (naming the box) or the actions spread over it; what
+// must not happen is every action collapsing onto action_max.
+TEST(ControlSystemBoxEdge, ActionsSpreadOverABoxWiderThanTheLargestDouble) {
+  const double big = std::numeric_limits<double>::max();
+  try {
+    fido::ControlSystemConfig c = make_config(1, {-big}, {big}, 4);
+    c.validate();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("action_m"), std::string::npos) << e.what();
+    return;
+  }
+  EXPECT_GT(explored_fraction({-big}, {big}), 0.2);
+  EXPECT_GT(explored_fraction({-1e308}, {1e308}), 0.2);
+}
+
+// ------------------------------------------------------------------------------------------------
+// Bad calls throw std::invalid_argument and change nothing
+
+class ControlSystemBadCall : public ::testing::Test {
+ protected:
+  void SetUp() override { drive(cs_, 2, 11, 30); }
+  // Runs `call`, which must throw std::invalid_argument, and checks that the model is unchanged.
+  template <class F>
+  void expect_rejected(F call, const char* what) {
+    const std::vector<std::uint8_t> before = cs_.to_bytes();
+    EXPECT_THROW(call(), std::invalid_argument) << what;
+    EXPECT_EQ(cs_.to_bytes(), before) << what << " changed the learner";
+  }
+  fido::ControlSystem cs_{small_config()};
+};
+
+TEST_F(ControlSystemBadCall, WrongStateDimension) {
+  const std::vector<double> none, one = {0.1}, three = {0.1, 0.2, 0.3};
+  expect_rejected([&] { cs_.choose_action(none); }, "choose_action({})");
+  expect_rejected([&] { cs_.choose_action(one); }, "choose_action(1 value)");
+  expect_rejected([&] { cs_.choose_action(three); }, "choose_action(3 values)");
+  expect_rejected([&] { cs_.choose_action({0.1, 0.2, 0.3}); }, "choose_action braced 3 values");
+  expect_rejected([&] { (void)cs_.best_action(one); }, "best_action(1 value)");
+  expect_rejected([&] { (void)cs_.best_action(three); }, "best_action(3 values)");
+  cs_.choose_action({0.0, 0.0});
+  expect_rejected([&] { cs_.reward(0.5, one); }, "reward(new_state of 1 value)");
+  expect_rejected([&] { cs_.reward(0.5, three); }, "reward(new_state of 3 values)");
+  expect_rejected([&] { cs_.reward(0.5, none); }, "reward(empty new_state)");
+}
+
+TEST_F(ControlSystemBadCall, NonFiniteState) {
+  for (double bad : {kNaN, kInf, -kInf}) {
+    for (std::size_t i = 0; i < 2; ++i) {
+      std::vector<double> s = {0.1, 0.2};
+      s[i] = bad;
+      expect_rejected([&] { cs_.choose_action(s); }, "choose_action(non-finite)");
+      expect_rejected([&] { (void)cs_.best_action(s); }, "best_action(non-finite)");
+    }
+  }
+}
+
+TEST_F(ControlSystemBadCall, NonFiniteRewardOrNewState) {
+  cs_.choose_action({0.4, 0.4});
+  for (double bad : {kNaN, kInf, -kInf}) {
+    expect_rejected([&] { cs_.reward(bad, {0.0, 0.0}); }, "reward(non-finite reward)");
+    expect_rejected([&] { cs_.reward(0.5, {bad, 0.0}); }, "reward(non-finite new_state[0])");
+    expect_rejected([&] { cs_.reward(0.5, {0.0, bad}); }, "reward(non-finite new_state[1])");
+  }
+  // The pending action survived the rejected calls and is still rewarded normally.
+  fido::ControlSystem twin(small_config());
+  drive(twin, 2, 11, 30);
+  twin.choose_action({0.4, 0.4});
+  cs_.reward(0.5, {0.0, 0.0});
+  twin.reward(0.5, {0.0, 0.0});
+  EXPECT_EQ(cs_.to_bytes(), twin.to_bytes());
+  EXPECT_EQ(cs_.stats().rewards, 31u);
+}
+
+TEST_F(ControlSystemBadCall, RewardWithoutPendingAction) {
+  // After the fixture's last reward nothing is pending.
+  expect_rejected([&] { cs_.reward(0.5, {0.0, 0.0}); }, "reward() after the pending one was consumed");
+  cs_.choose_action({0.0, 0.0});
+  cs_.reward(0.5, {0.0, 0.0});
+  expect_rejected([&] { cs_.reward(0.5, {0.0, 0.0}); }, "second reward()");
+}
+
+TEST(ControlSystemBadCallFresh, RewardBeforeAnyChooseAction) {
+  fido::ControlSystem cs(small_config());
+  const auto before = cs.to_bytes();
+  EXPECT_THROW(cs.reward(0.5, {0.0, 0.0}), std::invalid_argument);
+  EXPECT_EQ(cs.to_bytes(), before);
+  EXPECT_EQ(cs.stats().rewards, 0u);
+  // A fresh learner rejects bad states too, without changing.
+  EXPECT_THROW(cs.choose_action({kNaN, 0.0}), std::invalid_argument);
+  EXPECT_THROW(cs.choose_action({0.0}), std::invalid_argument);
+  EXPECT_EQ(cs.to_bytes(), before);
+}
+
+// ------------------------------------------------------------------------------------------------
+// Config validation
+
+// Constructing with `c` must throw std::invalid_argument whose message names one of `fields`.
+void expect_bad_config(const fido::ControlSystemConfig& c, std::vector<std::string> fields,
+                       const std::string& what) {
+  try {
+    fido::ControlSystem cs(c);
+    ADD_FAILURE() << what << ": no exception";
+  } catch (const std::invalid_argument& e) {
+    const std::string message = e.what();
+    bool named = false;
+    for (const auto& f : fields) named = named || message.find(f) != std::string::npos;
+    EXPECT_TRUE(named) << what << ": message \"" << message << "\" does not name " << fields.front();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << what << ": threw something other than std::invalid_argument: " << e.what();
+  }
+  EXPECT_THROW(c.validate(), std::invalid_argument) << what << ": validate() accepts it";
+}
+
+TEST(ControlSystemConfigValidation, DefaultsWithABoxAreValid) {
+  EXPECT_NO_THROW(small_config().validate());
+  EXPECT_NO_THROW(fido::ControlSystem cs(small_config()));
+}
+
+TEST(ControlSystemConfigValidation, RejectsBadBoxes) {
+  expect_bad_config(make_config(2, {}, {}), {"action_min", "action_max"}, "empty box");
+  expect_bad_config(make_config(2, {0.0}, {}), {"action_min", "action_max"}, "max missing");
+  expect_bad_config(make_config(2, {}, {1.0}), {"action_min", "action_max"}, "min missing");
+  expect_bad_config(make_config(2, {0.0, 0.0}, {1.0}), {"action_min", "action_max"},
+                    "2 mins, 1 max");
+  expect_bad_config(make_config(2, {0.0}, {1.0, 1.0}), {"action_min", "action_max"},
+                    "1 min, 2 maxes");
+  expect_bad_config(make_config(2, {1.0}, {1.0}), {"action_max", "action_min"}, "min == max");
+  expect_bad_config(make_config(2, {2.0}, {1.0}), {"action_max", "action_min"}, "min > max");
+  expect_bad_config(make_config(2, {0.0, 2.0}, {1.0, -2.0}), {"action_max[1]", "action_min[1]"},
+                    "second dimension inverted");
+  expect_bad_config(make_config(2, {kNaN}, {1.0}), {"action_min"}, "NaN min");
+  expect_bad_config(make_config(2, {0.0}, {kNaN}), {"action_max"}, "NaN max");
+  expect_bad_config(make_config(2, {-kInf}, {1.0}), {"action_min"}, "infinite min");
+  expect_bad_config(make_config(2, {0.0}, {kInf}), {"action_max"}, "infinite max");
+  expect_bad_config(make_config(2, {0.0, 0.0}, {1.0, kNaN}), {"action_max[1]"}, "NaN in dim 1");
+}
+
+TEST(ControlSystemConfigValidation, RejectsZeroStateDims) {
+  expect_bad_config(make_config(0, {0.0}, {1.0}), {"state_dims"}, "state_dims 0");
+}
+
+TEST(ControlSystemConfigValidation, RejectsBadFieldsAndNamesThem) {
+  struct Case {
+    const char* field;
+    void (*edit)(fido::ControlSystemConfig&);
+  };
+  const Case cases[] = {
+      {"learning_rate", [](fido::ControlSystemConfig& c) { c.learning_rate = 0.0; }},
+      {"learning_rate", [](fido::ControlSystemConfig& c) { c.learning_rate = 1.5; }},
+      {"learning_rate", [](fido::ControlSystemConfig& c) { c.learning_rate = kNaN; }},
+      {"discount", [](fido::ControlSystemConfig& c) { c.discount = 1.0; }},
+      {"discount", [](fido::ControlSystemConfig& c) { c.discount = -0.1; }},
+      {"discount", [](fido::ControlSystemConfig& c) { c.discount = kNaN; }},
+      {"temperature_floor", [](fido::ControlSystemConfig& c) { c.temperature_floor = 0.0; }},
+      {"temperature_floor", [](fido::ControlSystemConfig& c) { c.temperature_floor = kNaN; }},
+      {"temperature_ceiling", [](fido::ControlSystemConfig& c) { c.temperature_ceiling = 0.001; }},
+      {"temperature_scale", [](fido::ControlSystemConfig& c) { c.temperature_scale = 0.0; }},
+      {"fixed_temperature", [](fido::ControlSystemConfig& c) { c.fixed_temperature = -1.0; }},
+      {"replay_m", [](fido::ControlSystemConfig& c) { c.replay_min = 30; c.replay_max = 10; }},
+      {"replay_capacity", [](fido::ControlSystemConfig& c) { c.replay_capacity = 0; }},
+      {"replay_half_life", [](fido::ControlSystemConfig& c) { c.replay_half_life = 0.0; }},
+      {"replay_scale", [](fido::ControlSystemConfig& c) { c.replay_scale = kInf; }},
+      {"architecture_interval", [](fido::ControlSystemConfig& c) { c.architecture_interval = 0; }},
+      {"hidden_layers", [](fido::ControlSystemConfig& c) { c.hidden_layers = {100}; }},
+      {"hidden_layers", [](fido::ControlSystemConfig& c) { c.hidden_layers = {12, 2}; }},
+      {"wires", [](fido::ControlSystemConfig& c) { c.wires = 40; }},
+      {"min_wires", [](fido::ControlSystemConfig& c) { c.min_wires = 0; }},
+      {"min_hidden", [](fido::ControlSystemConfig& c) { c.min_hidden = 0; }},
+      {"smoothing", [](fido::ControlSystemConfig& c) { c.smoothing = -1.0; }},
+      {"interpolation_k", [](fido::ControlSystemConfig& c) { c.interpolation_k = 0.0; }},
+      {"wire_step_size", [](fido::ControlSystemConfig& c) { c.wire_step_size = kNaN; }},
+      {"network_steps", [](fido::ControlSystemConfig& c) { c.network_steps = 0; }},
+      {"local_spread", [](fido::ControlSystemConfig& c) { c.local_spread = -0.5; }},
+      {"spsa_sample", [](fido::ControlSystemConfig& c) { c.spsa_sample = 1; }},
+      {"spsa_epochs", [](fido::ControlSystemConfig& c) { c.spsa_epochs = 0; }},
+      {"spsa_gain", [](fido::ControlSystemConfig& c) { c.spsa_gain = 0.0; }},
+      {"spsa_perturbation", [](fido::ControlSystemConfig& c) { c.spsa_perturbation = 0.5; }},
+      {"hidden_activation",
+       [](fido::ControlSystemConfig& c) { c.hidden_activation = static_cast<fido::nn::Activation>(200); }},
+  };
+  for (const Case& k : cases) {
+    fido::ControlSystemConfig c = small_config();
+    k.edit(c);
+    expect_bad_config(c, {k.field}, k.field);
+  }
+}
+
+TEST(ControlSystemConfigValidation, MessageGivesTheBadValue) {
+  fido::ControlSystemConfig c = small_config();
+  c.learning_rate = 1.5;
+  try {
+    c.validate();
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("1.5"), std::string::npos) << e.what();
+  }
+}
+
+// ------------------------------------------------------------------------------------------------
+// stats()
+
+TEST(ControlSystemStats, FreshLearner) {
+  fido::ControlSystemConfig c = make_config(3, {0.0, 0.0}, {1.0, 1.0});
+  fido::ControlSystem cs(c);
+  const fido::LearnerStats s = cs.stats();
+  EXPECT_EQ(s.rewards, 0u);
+  EXPECT_EQ(s.replay_size, 0u);
+  EXPECT_EQ(s.architecture_changes, 0u);
+  EXPECT_EQ(s.wires, c.initial_wires());
+  EXPECT_EQ(s.wires, 6u);  // 2 * action_dims + 2
+  EXPECT_EQ(s.hidden_neurons, 12u);
+  EXPECT_EQ(s.actions, 0u);
+  EXPECT_GT(s.temperature, 0.0);
+  EXPECT_EQ(s.temperature, cs.temperature());
+  EXPECT_EQ(s.uncertainty, cs.uncertainty());
+}
+
+TEST(ControlSystemStats, CountsRewardsAndFillsReplayToCapacity) {
+  fido::ControlSystemConfig c = small_config();
+  c.replay_capacity = 16;
+  fido::ControlSystem cs(c);
+  fido::Rng world(9);
+  for (std::size_t i = 1; i <= 60; ++i) {
+    cs.choose_action(random_state(world, 2));
+    cs.reward(world.uniform(-1, 1), random_state(world, 2));
+    const fido::LearnerStats s = cs.stats();
+    ASSERT_EQ(s.rewards, i);
+    ASSERT_EQ(s.replay_size, std::min<std::size_t>(i, 16));
+    ASSERT_GT(s.wires, 0u);
+    ASSERT_GT(s.hidden_neurons, 0u);
+    ASSERT_GE(s.temperature, c.temperature_floor);
+    ASSERT_LE(s.temperature, c.temperature_ceiling);
+    ASSERT_TRUE(std::isfinite(s.uncertainty) && s.uncertainty >= 0.0) << s.uncertainty;
+    ASSERT_EQ(s.temperature, cs.temperature());
+    ASSERT_EQ(s.uncertainty, cs.uncertainty());
+  }
+  // A rejected reward() is not counted.
+  EXPECT_THROW(cs.reward(0.0, {0.0, 0.0}), std::invalid_argument);
+  EXPECT_EQ(cs.stats().rewards, 60u);
+}
+
+TEST(ControlSystemStats, ArchitectureStaysWithinItsBounds) {
+  fido::ControlSystemConfig c = small_config(21);
+  c.architecture_interval = 10;
+  c.min_hidden = 6;
+  c.max_hidden = 16;
+  c.min_wires = 3;
+  c.max_wires = 8;
+  fido::ControlSystem cs(c);
+  fido::Rng world(4);
+  for (int i = 0; i < 200; ++i) {
+    cs.choose_action(random_state(world, 2));
+    cs.reward(world.uniform(-1, 1), random_state(world, 2));
+    const fido::LearnerStats s = cs.stats();
+    ASSERT_GE(s.hidden_neurons, 6u);
+    ASSERT_LE(s.hidden_neurons, 16u);
+    ASSERT_GE(s.wires, 3u);
+    ASSERT_LE(s.wires, 8u);
+    ASSERT_LE(s.architecture_changes, static_cast<std::uint64_t>((i + 1) / 10));
+  }
+}
+
+TEST(ControlSystemStats, FixedTemperatureIsReported) {
+  fido::ControlSystemConfig c = small_config();
+  c.adaptive_temperature = false;
+  c.fixed_temperature = 0.15;
+  fido::ControlSystem cs(c);
+  EXPECT_EQ(cs.stats().temperature, 0.15);
+  drive(cs, 2, 1, 10);
+  EXPECT_EQ(cs.stats().temperature, 0.15);
+}
+
+TEST(ControlSystemStats, NoReplayMemoryWhenReplayAndSearchAreOff) {
+  fido::ControlSystemConfig c = small_config();
+  c.experience_replay = false;
+  c.architecture_search = false;
+  fido::ControlSystem cs(c);
+  drive(cs, 2, 1, 20);
+  EXPECT_EQ(cs.stats().replay_size, 0u);
+  EXPECT_EQ(cs.stats().rewards, 20u);
+}
+
+// ------------------------------------------------------------------------------------------------
+// reset(), copy, move
+
+TEST(ControlSystemReset, BehavesAsNewlyConstructed) {
+  fido::ControlSystemConfig c = make_config(2, {-2.0, 0.0}, {2.0, 5.0}, 13);
+  fido::ControlSystem trained(c);
+  drive(trained, 2, 77, 120);  // past two architecture-search steps
+  trained.choose_action({0.1, 0.1});  // leave an action pending: reset() forgets it too
+  trained.reset();
+  fido::ControlSystem fresh(c);
+  EXPECT_EQ(trained.stats().rewards, 0u);
+  EXPECT_EQ(trained.stats().replay_size, 0u);
+  EXPECT_EQ(trained.stats().wires, fresh.stats().wires);
+  EXPECT_EQ(trained.stats().hidden_neurons, fresh.stats().hidden_neurons);
+  EXPECT_THROW(trained.reward(0.0, {0.0, 0.0}), std::invalid_argument);
+  EXPECT_EQ(trained.to_bytes(), fresh.to_bytes());
+  expect_same_trace(drive(trained, 2, 5, 80), drive(fresh, 2, 5, 80));
+}
+
+TEST(ControlSystemReset, KeepsTheConfig) {
+  fido::ControlSystemConfig c = make_config(2, {-2.0}, {3.0}, 99);
+  c.replay_capacity = 32;
+  c.wires = 5;
+  fido::ControlSystem cs(c);
+  drive(cs, 2, 1, 10);
+  cs.reset();
+  EXPECT_EQ(cs.config().seed, 99u);
+  EXPECT_EQ(cs.config().replay_capacity, 32u);
+  EXPECT_EQ(cs.config().action_max, std::vector<double>{3.0});
+  EXPECT_EQ(cs.stats().wires, 5u);
+}
+
+TEST(ControlSystemCopy, CloneContinuesIdentically) {
+  fido::ControlSystem original(small_config(3));
+  drive(original, 2, 8, 70);
+  fido::ControlSystem clone(original);
+  EXPECT_EQ(clone.to_bytes(), original.to_bytes());
+  expect_same_trace(drive(original, 2, 9, 60), drive(clone, 2, 9, 60));
+}
+
+TEST(ControlSystemCopy, CloneIsIndependent) {
+  fido::ControlSystem original(small_config(3));
+  fido::ControlSystem twin(small_config(3));  // never copied: what `original` must stay equal to
+  drive(original, 2, 8, 40);
+  drive(twin, 2, 8, 40);
+  {
+    fido::ControlSystem clone(original);
+    drive(clone, 2, 12345, 60);  // a different world
+    clone.reset();
+  }
+  EXPECT_EQ(original.to_bytes(), twin.to_bytes());
+  expect_same_trace(drive(original, 2, 9, 30), drive(twin, 2, 9, 30));
+}
+
+TEST(ControlSystemCopy, CopyAssignmentClones) {
+  fido::ControlSystem source(small_config(3));
+  drive(source, 2, 8, 40);
+  fido::ControlSystem target(make_config(1, {0.0, 0.0}, {1.0, 1.0}, 50));
+  drive(target, 1, 2, 10);
+  target = source;
+  EXPECT_EQ(target.config().state_dims, 2u);
+  EXPECT_EQ(target.to_bytes(), source.to_bytes());
+  expect_same_trace(drive(source, 2, 9, 30), drive(target, 2, 9, 30));
+  fido::ControlSystem& alias = target;
+  target = alias;  // self-assignment keeps the learner
+  EXPECT_EQ(target.to_bytes(), source.to_bytes());
+}
+
+TEST(ControlSystemCopy, CopyKeepsAPendingAction) {
+  fido::ControlSystem original(small_config(3));
+  drive(original, 2, 8, 20);
+  original.choose_action({0.2, 0.2});
+  fido::ControlSystem clone(original);
+  original.reward(0.7, {0.3, 0.3});
+  clone.reward(0.7, {0.3, 0.3});
+  EXPECT_EQ(clone.to_bytes(), original.to_bytes());
+}
+
+TEST(ControlSystemMove, MovedLearnerContinues) {
+  fido::ControlSystem original(small_config(3));
+  fido::ControlSystem twin(small_config(3));
+  drive(original, 2, 8, 30);
+  drive(twin, 2, 8, 30);
+  fido::ControlSystem moved(std::move(original));
+  EXPECT_EQ(moved.to_bytes(), twin.to_bytes());
+  expect_same_trace(drive(moved, 2, 9, 30), drive(twin, 2, 9, 30));
+
+  fido::ControlSystem assigned(make_config(1, {0.0}, {1.0}));
+  assigned = std::move(moved);
+  EXPECT_EQ(assigned.config().state_dims, 2u);
+  EXPECT_EQ(assigned.to_bytes(), twin.to_bytes());
+  expect_same_trace(drive(assigned, 2, 10, 20), drive(twin, 2, 10, 20));
+}
+
+TEST(ControlSystemDeterminism, SameSeedSameRunDifferentSeedDifferentRun) {
+  fido::ControlSystem a(small_config(42)), b(small_config(42)), c(small_config(43));
+  const Trace ta = drive(a, 2, 1, 60), tb = drive(b, 2, 1, 60), tc = drive(c, 2, 1, 60);
+  expect_same_trace(ta, tb);
+  EXPECT_NE(ta.chosen, tc.chosen);
+}
+
+}  // namespace

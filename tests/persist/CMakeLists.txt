@@ -1,0 +1,2 @@
+fido_test(model_format_test model_format_test.cpp)
+fido_test(byte_io_test byte_io_test.cpp)
