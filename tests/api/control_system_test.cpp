@@ -18,6 +18,17 @@
 #include "fido/learner.h"
 #include "fido/rng.h"
 
+#if defined(__unix__) || defined(__APPLE__)
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <thread>
+#define FIDO_TEST_CAN_FORK 1
+#endif
+
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -508,6 +519,95 @@ TEST(ControlSystemStats, NoReplayMemoryWhenReplayAndSearchAreOff) {
   EXPECT_EQ(cs.stats().replay_size, 0u);
   EXPECT_EQ(cs.stats().rewards, 20u);
 }
+
+// ------------------------------------------------------------------------------------------------
+// Huge rewards
+
+#if defined(FIDO_TEST_CAN_FORK)
+// Runs `body` in a child process, so that a hang or a crash fails this test instead of taking the
+// whole run with it. `body` returns "" on success or what went wrong. Returns the same, or how
+// the child died.
+template <class F>
+std::string run_isolated(F body, int timeout_s) {
+  std::fflush(nullptr);
+  int out[2];
+  if (::pipe(out) != 0) return "pipe() failed";
+  const pid_t pid = ::fork();
+  if (pid < 0) return "fork() failed";
+  if (pid == 0) {
+    ::close(out[0]);
+    std::string problem;
+    try {
+      problem = body();
+    } catch (const std::exception& e) {
+      problem = std::string("threw ") + e.what();
+    }
+    if (::write(out[1], problem.data(), problem.size()) < 0) problem = "?";
+    ::_exit(problem.empty() ? 0 : 1);
+  }
+  ::close(out[1]);
+  int status = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(timeout_s);
+  while (::waitpid(pid, &status, WNOHANG) == 0) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      ::close(out[0]);
+      return "did not finish within " + std::to_string(timeout_s) + " s (hang)";
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  std::string problem;
+  char buffer[512];
+  for (ssize_t n; (n = ::read(out[0], buffer, sizeof buffer)) > 0;) {
+    problem.append(buffer, static_cast<std::size_t>(n));
+  }
+  ::close(out[0]);
+  if (WIFSIGNALED(status)) return "crashed with signal " + std::to_string(WTERMSIG(status));
+  if (WEXITSTATUS(status) != 0 && problem.empty()) return "exited with " + std::to_string(WEXITSTATUS(status));
+  return problem;
+}
+
+// The contract takes any finite reward. Rewards of 1e200 overflow a squared TD error; the learner
+// must neither hang nor end up with NaN inside it (which would also make to_bytes() write a model
+// that from_bytes() refuses). Rejecting such a reward with std::invalid_argument is acceptable.
+TEST(ControlSystemHugeRewards, NeitherHangNorPoisonTheLearner) {
+  for (bool replay : {true, false}) {
+    const std::string problem = run_isolated(
+        [replay]() -> std::string {
+          fido::ControlSystemConfig c = small_config();
+          c.experience_replay = replay;
+          fido::ControlSystem cs(c);
+          for (int i = 0; i < 12; ++i) {
+            cs.choose_action({0.1, 0.2});
+            try {
+              cs.reward(i % 2 == 0 ? 1e200 : -1e200, {0.2, 0.1});
+            } catch (const std::invalid_argument&) {
+              cs.reward(0.0, {0.2, 0.1});  // rejected, still pending: reward it normally
+            }
+          }
+          const fido::LearnerStats s = cs.stats();
+          if (!std::isfinite(s.uncertainty)) return "uncertainty = " + std::to_string(s.uncertainty);
+          if (!(std::isfinite(s.temperature) && s.temperature > 0)) {
+            return "temperature = " + std::to_string(s.temperature);
+          }
+          for (int i = 0; i < 20; ++i) {
+            const std::vector<double> a = cs.choose_action({0.1 * i, 0.2});
+            if (!(a[0] >= -1.0 && a[0] <= 1.0)) return "action " + std::to_string(a[0]);
+            cs.reward(0.5, {0.0, 0.0});
+          }
+          try {
+            fido::ControlSystem::from_bytes(cs.to_bytes());
+          } catch (const std::exception& e) {
+            return std::string("its own model does not load: ") + e.what();
+          }
+          return "";
+        },
+        20);
+    EXPECT_EQ(problem, "") << (replay ? "with" : "without") << " experience replay";
+  }
+}
+#endif
 
 // ------------------------------------------------------------------------------------------------
 // reset(), copy, move
