@@ -28,6 +28,7 @@ add_library(fido
   src/persist/byte_io.cpp
   src/persist/model_format.cpp
   src/persist/nn_io.cpp
+  src/persist/replay_io.cpp
   src/rl/action_selection.cpp
   src/rl/architecture_search.cpp
   src/rl/control_system.cpp
@@ -38,6 +39,7 @@ add_library(fido
   src/rl/replay_memory.cpp
   src/rl/wire_fit_q.cpp
   src/rl/wire_fitting.cpp
+  src/util/checks.cpp
 )
 add_library(fido::fido ALIAS fido)
 target_compile_features(fido PUBLIC cxx_std_20)
@@ -60,10 +62,34 @@ if(FIDO_SANITIZE)
   target_link_options(fido PUBLIC -fsanitize=address,undefined)
 endif()
 
+# --- fido::sim: the headless robot simulator and the benchmark tasks (ARCHITECTURE.md) -----------
+add_library(fido_sim
+  src/sim/body.cpp
+  src/sim/drive_task.cpp
+  src/sim/flash_task.cpp
+  src/sim/float_task.cpp
+  src/sim/kinematics.cpp
+  src/sim/line_task.cpp
+  src/sim/render.cpp
+  src/sim/sensors.cpp
+  src/sim/simulator.cpp
+  src/sim/task.cpp
+  src/sim/task_support.cpp
+  src/sim/world.cpp
+)
+add_library(fido::sim ALIAS fido_sim)
+set_target_properties(fido_sim PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON
+                      EXPORT_NAME sim)
+target_include_directories(fido_sim
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(fido_sim PUBLIC fido::fido)
+fido_set_warnings(fido_sim)
+
 # --- Install and export, so that find_package(fido CONFIG) works ----------------------------------
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS fido EXPORT fidoTargets
+install(TARGETS fido fido_sim EXPORT fidoTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/fido DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

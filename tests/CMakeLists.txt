@@ -17,7 +17,7 @@ function(fido_test name)
 endfunction()
 
 # Each folder lists its own tests.
-foreach(dir nn persist rl api install)
+foreach(dir nn persist rl sim api install bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -20,6 +20,11 @@
 
 namespace fido {
 
+// The largest reward magnitude a learner accepts. The training app sends [-1, 1] and the benchmark
+// tasks scale their rewards to about that range; anything beyond 1e6 is a bug in the caller, and
+// taking it would push the network's squared errors towards overflow.
+inline constexpr double kMaxRewardMagnitude = 1e6;
+
 // A snapshot of a learner's internals for displays and benchmarks.
 struct LearnerStats {
   double uncertainty = 0.0;  // paper §3.2: mean squared change of the wires at the last reward
@@ -41,8 +46,9 @@ class Learner {
   virtual std::vector<double> choose_action(std::span<const double> state) = 0;
   // The greedy action for `state`; changes nothing.
   virtual std::vector<double> best_action(std::span<const double> state) const = 0;
-  // Reinforces the action last returned by choose_action() with `reward` (any finite value; the
-  // training app sends [-1, 1]); `new_state` is what the sensors read after the action.
+  // Reinforces the action last returned by choose_action() with `reward` (finite, with
+  // |reward| <= kMaxRewardMagnitude; the training app sends [-1, 1]); `new_state` is what the
+  // sensors read after the action.
   virtual void reward(double reward, std::span<const double> new_state) = 0;
   // Forgets everything learned; keeps the config. Afterwards it behaves as newly constructed.
   virtual void reset() = 0;

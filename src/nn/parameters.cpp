@@ -73,6 +73,13 @@ bool Parameters::same_shape(const Parameters& other) const {
   return true;
 }
 
+bool Parameters::all_finite() const {
+  for (std::size_t l = 0; l < weights.size(); ++l) {
+    if (!weights[l].allFinite() || !biases[l].allFinite()) return false;
+  }
+  return true;
+}
+
 void Parameters::add_scaled(const Parameters& other, Scalar scale) {
   FIDO_ASSERT(same_shape(other));
   for (std::size_t l = 0; l < weights.size(); ++l) {

@@ -5,15 +5,13 @@
 #include <string>
 
 #include "fido/assert.h"
+#include "util/checks.h"
 
 namespace fido::nn {
 namespace {
 
 void require(bool ok, const char* field, double value, const char* rule) {
-  if (!ok) {
-    throw std::invalid_argument(std::string("TrainerConfig.") + field + " = " +
-                                std::to_string(value) + ": must be " + rule);
-  }
+  util::require_field(ok, "TrainerConfig", field, value, std::string("must be ") + rule);
 }
 
 }  // namespace

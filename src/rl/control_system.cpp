@@ -6,6 +6,7 @@
 #include <string>
 
 #include "rl/control_system_impl.h"
+#include "util/checks.h"
 
 namespace fido {
 namespace {
@@ -91,20 +92,7 @@ std::vector<double> ControlSystem::Impl::denormalise(const Vector& action) const
 
 void ControlSystem::Impl::load_state(std::span<const double> state, Vector& into,
                                      const char* what) const {
-  if (state.size() != config.state_dims) {
-    throw std::invalid_argument(std::string("ControlSystem: ") + what + " has " +
-                                std::to_string(state.size()) + " values, expected " +
-                                std::to_string(config.state_dims));
-  }
-  for (std::size_t i = 0; i < state.size(); ++i) {
-    if (!std::isfinite(state[i])) {
-      throw std::invalid_argument(std::string("ControlSystem: ") + what + "[" + std::to_string(i) +
-                                  "] is not finite");
-    }
-  }
-  for (std::size_t i = 0; i < state.size(); ++i) {
-    into[static_cast<Eigen::Index>(i)] = static_cast<Scalar>(state[i]);
-  }
+  util::copy_finite_state("ControlSystem", what, state, config.state_dims, into);
 }
 
 std::size_t ControlSystem::Impl::replays_for_uncertainty() const {
@@ -164,7 +152,7 @@ void ControlSystem::reward(double reward, std::span<const double> new_state) {
     throw std::invalid_argument("ControlSystem: reward() called with no action pending; call "
                                 "choose_action() first");
   }
-  if (!std::isfinite(reward)) throw std::invalid_argument("ControlSystem: reward is not finite");
+  util::check_reward("ControlSystem", reward);
   m.load_state(new_state, m.next_state_buffer, "new_state");
 
   const auto r = static_cast<Scalar>(reward);

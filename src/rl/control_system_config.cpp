@@ -4,16 +4,19 @@
 #include <string>
 
 #include "fido/control_system.h"
+#include "util/checks.h"
 
 namespace fido {
 namespace {
 
+constexpr std::string_view kOwner = "ControlSystemConfig";
+
 [[noreturn]] void bad(const std::string& field, const std::string& value, const char* rule) {
-  throw std::invalid_argument("ControlSystemConfig." + field + " = " + value + ": " + rule);
+  util::fail_field(kOwner, field, value, rule);
 }
 
 void require(bool ok, const char* field, double value, const char* rule) {
-  if (!ok) bad(field, std::to_string(value), rule);
+  util::require_field(ok, kOwner, field, value, rule);
 }
 
 }  // namespace

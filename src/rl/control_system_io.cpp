@@ -11,6 +11,7 @@
 #include "persist/byte_io.h"
 #include "persist/model_format.h"
 #include "persist/nn_io.h"
+#include "persist/replay_io.h"
 #include "rl/control_system_impl.h"
 
 namespace fido {
@@ -102,21 +103,10 @@ ControlSystemConfig read_config(ByteReader& r) {
   } catch (const std::invalid_argument& e) {
     r.fail(std::string("invalid config: ") + e.what());
   }
-  // The rest of the file holds the network and the whole replay memory as doubles, so a genuine
-  // config's sizes are bounded by the bytes that remain. Checking that first stops a corrupted
-  // config from making the constructor allocate wildly.
-  const double doubles_left = static_cast<double>(r.remaining()) / 8.0;
-  const double replay = static_cast<double>(c.replay_capacity) *
-                        static_cast<double>(2 * c.state_dims + c.action_dims() + 1);
-  double weights = 0, inputs = static_cast<double>(c.state_dims);
-  for (std::size_t width : c.hidden_layers) {
-    weights += inputs * static_cast<double>(width);
-    inputs = static_cast<double>(width);
-  }
-  weights += inputs * static_cast<double>(c.initial_wires() * (c.action_dims() + 1));
-  if (replay > doubles_left || weights > doubles_left) {
-    r.fail("truncated: the config describes a model larger than the file");
-  }
+  // The rest of the file holds the network and the whole replay memory as doubles.
+  persist::check_config_fits(r, c.state_dims, c.hidden_layers, c.initial_wires() * (c.action_dims() + 1),
+                             static_cast<double>(c.replay_capacity) *
+                                 static_cast<double>(2 * c.state_dims + c.action_dims() + 1));
   return c;
 }
 
@@ -127,12 +117,7 @@ void write_payload(ByteWriter& w, const ControlSystem::Impl& m) {
   persist::write_trainer_state(w, m.model.trainer());
   persist::write_parameters(w, m.model.sensitivity_sum());
   persist::write_parameters(w, m.model.period_start());
-  w.size(m.replay.size());
-  w.size(m.replay.head());
-  w.matrix(m.replay.states());
-  w.matrix(m.replay.actions());
-  w.vector(m.replay.rewards());
-  w.matrix(m.replay.next_states());
+  persist::write_replay(w, m.replay);
   w.f64(m.search.hidden());
   w.f64(m.search.wires());
   w.u64(m.search.iteration());
@@ -178,19 +163,7 @@ std::unique_ptr<ControlSystem::Impl> read_payload(ByteReader& r) {
   m->model.sensitivity_sum() = std::move(sum);
   m->model.period_start() = std::move(start);
 
-  const std::size_t size = r.size();
-  const std::size_t head = r.size();
-  Matrix states = r.matrix("replay states");
-  Matrix actions = r.matrix("replay actions");
-  Vector rewards = r.vector("replay rewards");
-  Matrix next_states = r.matrix("replay next states");
-  if (states.rows() != static_cast<Eigen::Index>(c.state_dims) ||
-      actions.rows() != static_cast<Eigen::Index>(c.action_dims()) ||
-      rewards.size() != static_cast<Eigen::Index>(c.replay_capacity) ||
-      !m->replay.restore(std::move(states), std::move(actions), std::move(rewards),
-                         std::move(next_states), size, head)) {
-    r.fail("the replay memory does not fit the config");
-  }
+  persist::read_replay(r, m->replay, c.state_dims, c.action_dims(), c.replay_capacity);
   const double hidden = r.finite_f64("architecture state");
   const double wires = r.finite_f64("architecture state");
   m->search.restore(hidden, wires, r.u64());

@@ -6,16 +6,19 @@
 #include <string>
 
 #include "rl/discrete_q_learner_impl.h"
+#include "util/checks.h"
 
 namespace fido {
 namespace {
 
+constexpr std::string_view kOwner = "DiscreteQLearnerConfig";
+
 [[noreturn]] void bad(const std::string& field, const std::string& value, const char* rule) {
-  throw std::invalid_argument("DiscreteQLearnerConfig." + field + " = " + value + ": " + rule);
+  util::fail_field(kOwner, field, value, rule);
 }
 
 void require(bool ok, const char* field, double value, const char* rule) {
-  if (!ok) bad(field, std::to_string(value), rule);
+  util::require_field(ok, kOwner, field, value, rule);
 }
 
 nn::NetworkShape network_shape(const DiscreteQLearnerConfig& c) {
@@ -106,20 +109,7 @@ DiscreteQLearner::Impl::Impl(DiscreteQLearnerConfig cfg)
 
 void DiscreteQLearner::Impl::load_state(std::span<const double> state, Vector& into,
                                         const char* what) const {
-  if (state.size() != config.state_dims) {
-    throw std::invalid_argument(std::string("DiscreteQLearner: ") + what + " has " +
-                                std::to_string(state.size()) + " values, expected " +
-                                std::to_string(config.state_dims));
-  }
-  for (std::size_t i = 0; i < state.size(); ++i) {
-    if (!std::isfinite(state[i])) {
-      throw std::invalid_argument(std::string("DiscreteQLearner: ") + what + "[" +
-                                  std::to_string(i) + "] is not finite");
-    }
-  }
-  for (std::size_t i = 0; i < state.size(); ++i) {
-    into[static_cast<Eigen::Index>(i)] = static_cast<Scalar>(state[i]);
-  }
+  util::copy_finite_state("DiscreteQLearner", what, state, config.state_dims, into);
 }
 
 std::size_t DiscreteQLearner::Impl::explore(const Vector& q) {
@@ -158,6 +148,7 @@ double DiscreteQLearner::Impl::update(const Eigen::Ref<const Vector>& state, std
     output_gradient[a] = out[a] - target;
     gradient.zeros_like(net.parameters());
     net.backward(ws, output_gradient, gradient);
+    if (!gradient.all_finite()) break;  // never let an overflow into the weights
     trainer.step(net.parameters(), gradient);
   }
   return static_cast<double>((target - q) * (target - q));
@@ -201,7 +192,7 @@ void DiscreteQLearner::reward(double reward, std::span<const double> new_state) 
     throw std::invalid_argument("DiscreteQLearner: reward() called with no action pending; call "
                                 "choose_action() first");
   }
-  if (!std::isfinite(reward)) throw std::invalid_argument("DiscreteQLearner: reward is not finite");
+  util::check_reward("DiscreteQLearner", reward);
   m.load_state(new_state, m.next_state_buffer, "new_state");
   const auto r = static_cast<Scalar>(reward);
   m.last_error = m.update(m.pending_state, m.pending_action, r, m.next_state_buffer);

@@ -5,6 +5,7 @@
 #include "persist/byte_io.h"
 #include "persist/model_format.h"
 #include "persist/nn_io.h"
+#include "persist/replay_io.h"
 #include "rl/discrete_q_learner_impl.h"
 
 namespace fido {
@@ -56,17 +57,9 @@ DiscreteQLearnerConfig read_config(ByteReader& r) {
     r.fail(std::string("invalid config: ") + e.what());
   }
   // The file still holds the network and the replay memory as doubles: bound the sizes by it.
-  const double doubles_left = static_cast<double>(r.remaining()) / 8.0;
-  double weights = 0, inputs = static_cast<double>(c.state_dims);
-  for (std::size_t width : c.hidden_layers) {
-    weights += inputs * static_cast<double>(width);
-    inputs = static_cast<double>(width);
-  }
-  weights += inputs * static_cast<double>(c.actions.size());
-  const double replay = static_cast<double>(c.replay_capacity) * static_cast<double>(2 * c.state_dims + 2);
-  if (weights > doubles_left || replay > doubles_left) {
-    r.fail("truncated: the config describes a model larger than the file");
-  }
+  persist::check_config_fits(r, c.state_dims, c.hidden_layers, c.actions.size(),
+                             static_cast<double>(c.replay_capacity) *
+                                 static_cast<double>(2 * c.state_dims + 2));
   return c;
 }
 
@@ -75,12 +68,7 @@ void write_payload(ByteWriter& w, const DiscreteQLearner::Impl& m) {
   for (std::uint64_t word : m.rng.state()) w.u64(word);
   persist::write_network(w, m.net);
   persist::write_trainer_state(w, m.trainer);
-  w.size(m.replay.size());
-  w.size(m.replay.head());
-  w.matrix(m.replay.states());
-  w.matrix(m.replay.actions());
-  w.vector(m.replay.rewards());
-  w.matrix(m.replay.next_states());
+  persist::write_replay(w, m.replay);
   w.u64(m.rewards);
   w.f64(m.last_error);
   w.boolean(m.pending);
@@ -106,18 +94,7 @@ std::unique_ptr<DiscreteQLearner::Impl> read_payload(ByteReader& r) {
   }
   m->net = std::move(net);
   persist::read_trainer_state(r, m->trainer, m->net);
-  const std::size_t size = r.size();
-  const std::size_t head = r.size();
-  Matrix states = r.matrix("replay states");
-  Matrix actions = r.matrix("replay actions");
-  Vector rewards = r.vector("replay rewards");
-  Matrix next_states = r.matrix("replay next states");
-  if (states.rows() != static_cast<Eigen::Index>(c.state_dims) || actions.rows() != 1 ||
-      rewards.size() != static_cast<Eigen::Index>(c.replay_capacity) ||
-      !m->replay.restore(std::move(states), std::move(actions), std::move(rewards),
-                         std::move(next_states), size, head)) {
-    r.fail("the replay memory does not fit the config");
-  }
+  persist::read_replay(r, m->replay, c.state_dims, 1, c.replay_capacity);
   for (std::size_t age = 0; age < m->replay.size(); ++age) {
     const double a = static_cast<double>(m->replay.at_age(age).action[0]);
     if (!(a >= 0 && a < static_cast<double>(c.actions.size())) || a != static_cast<double>(static_cast<std::size_t>(a))) {

@@ -104,6 +104,7 @@ void WireFitQ::fit_network(const Eigen::Ref<const Vector>& state, const Matrix& 
     const Vector& out = net_.forward(state, ws_);
     gradient_.zeros_like(net_.parameters());
     net_.backward(ws_, out - target, gradient_);  // ∂/∂out of ½|out - target|²
+    if (!gradient_.all_finite()) return;  // never let an overflow into the weights
     trainer_.step(net_.parameters(), gradient_, &applied_);
     // Eq. 10 records Σ_b ∂E/∂w · Δw(b) for every weight.
     for (std::size_t l = 0; l < gradient_.layer_count(); ++l) {

@@ -96,8 +96,8 @@ void expect_inside(const std::vector<double>& action, const fido::ControlSystemC
   ASSERT_EQ(action.size(), c.action_min.size()) << what << " at step " << step;
   for (std::size_t d = 0; d < action.size(); ++d) {
     ASSERT_TRUE(action[d] >= c.action_min[d] && action[d] <= c.action_max[d])
-        << what << " at step " << step << ": action[" << d << "] = " << action[d]
-        << " is outside [" << c.action_min[d] << ", " << c.action_max[d] << "]";
+        << what << " at step " << step << ": action[" << d << "] = " << action[d] << " is outside ["
+        << c.action_min[d] << ", " << c.action_max[d] << "]";
   }
 }
 
@@ -192,8 +192,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Box{"Unit", {0.0}, {1.0}}, Box{"Asymmetric", {-3.0}, {100.0}},
                       Box{"Negative", {-7.5}, {-7.25}}, Box{"Tiny", {1.0}, {1.0 + 1e-9}},
                       Box{"TinyFarFromZero", {1e6}, {1e6 + 1e-6}}, Box{"Huge", {-1e12}, {1e15}},
-                      Box{"VeryHuge", {-1e300}, {1e300}},
-                      Box{"TwoDims", {-1.0, 0.0}, {1.0, 360.0}},
+                      Box{"VeryHuge", {-1e300}, {1e300}}, Box{"TwoDims", {-1.0, 0.0}, {1.0, 360.0}},
                       Box{"ThreeDimsMixed", {-5.0, 1e-3, -1e9}, {-4.0, 2e-3, 1e9}},
                       Box{"FourDims", {-1.0, -2.0, -3.0, 1e-12}, {1.0, 0.0, 300.0, 2e-12}}),
     [](const ::testing::TestParamInfo<Box>& p) { return std::string(p.param.name); });
@@ -313,7 +312,11 @@ TEST_F(ControlSystemBadCall, NonFiniteRewardOrNewState) {
 
 TEST_F(ControlSystemBadCall, RewardWithoutPendingAction) {
   // After the fixture's last reward nothing is pending.
-  expect_rejected([&] { cs_.reward(0.5, {0.0, 0.0}); }, "reward() after the pending one was consumed");
+  expect_rejected(
+      [&] {
+        cs_.reward(0.5, {0.0, 0.0});
+      },
+      "reward() after the pending one was consumed");
   cs_.choose_action({0.0, 0.0});
   cs_.reward(0.5, {0.0, 0.0});
   expect_rejected([&] { cs_.reward(0.5, {0.0, 0.0}); }, "second reward()");
@@ -344,7 +347,8 @@ void expect_bad_config(const fido::ControlSystemConfig& c, std::vector<std::stri
     const std::string message = e.what();
     bool named = false;
     for (const auto& f : fields) named = named || message.find(f) != std::string::npos;
-    EXPECT_TRUE(named) << what << ": message \"" << message << "\" does not name " << fields.front();
+    EXPECT_TRUE(named) << what << ": message \"" << message << "\" does not name "
+                       << fields.front();
   } catch (const std::exception& e) {
     ADD_FAILURE() << what << ": threw something other than std::invalid_argument: " << e.what();
   }
@@ -396,13 +400,20 @@ TEST(ControlSystemConfigValidation, RejectsBadFieldsAndNamesThem) {
       {"temperature_ceiling", [](fido::ControlSystemConfig& c) { c.temperature_ceiling = 0.001; }},
       {"temperature_scale", [](fido::ControlSystemConfig& c) { c.temperature_scale = 0.0; }},
       {"fixed_temperature", [](fido::ControlSystemConfig& c) { c.fixed_temperature = -1.0; }},
-      {"replay_m", [](fido::ControlSystemConfig& c) { c.replay_min = 30; c.replay_max = 10; }},
+      {"replay_m",
+       [](fido::ControlSystemConfig& c) {
+         c.replay_min = 30;
+         c.replay_max = 10;
+       }},
       {"replay_capacity", [](fido::ControlSystemConfig& c) { c.replay_capacity = 0; }},
       {"replay_half_life", [](fido::ControlSystemConfig& c) { c.replay_half_life = 0.0; }},
       {"replay_scale", [](fido::ControlSystemConfig& c) { c.replay_scale = kInf; }},
       {"architecture_interval", [](fido::ControlSystemConfig& c) { c.architecture_interval = 0; }},
       {"hidden_layers", [](fido::ControlSystemConfig& c) { c.hidden_layers = {100}; }},
-      {"hidden_layers", [](fido::ControlSystemConfig& c) { c.hidden_layers = {12, 2}; }},
+      {"hidden_layers",
+       [](fido::ControlSystemConfig& c) {
+         c.hidden_layers = {12, 2};
+       }},
       {"wires", [](fido::ControlSystemConfig& c) { c.wires = 40; }},
       {"min_wires", [](fido::ControlSystemConfig& c) { c.min_wires = 0; }},
       {"min_hidden", [](fido::ControlSystemConfig& c) { c.min_hidden = 0; }},
@@ -416,7 +427,9 @@ TEST(ControlSystemConfigValidation, RejectsBadFieldsAndNamesThem) {
       {"spsa_gain", [](fido::ControlSystemConfig& c) { c.spsa_gain = 0.0; }},
       {"spsa_perturbation", [](fido::ControlSystemConfig& c) { c.spsa_perturbation = 0.5; }},
       {"hidden_activation",
-       [](fido::ControlSystemConfig& c) { c.hidden_activation = static_cast<fido::nn::Activation>(200); }},
+       [](fido::ControlSystemConfig& c) {
+         c.hidden_activation = static_cast<fido::nn::Activation>(200);
+       }},
   };
   for (const Case& k : cases) {
     fido::ControlSystemConfig c = small_config();
@@ -448,7 +461,8 @@ TEST(ControlSystemStats, FreshLearner) {
   EXPECT_EQ(s.architecture_changes, 0u);
   EXPECT_EQ(s.wires, c.initial_wires());
   EXPECT_EQ(s.wires, 6u);  // 2 * action_dims + 2
-  EXPECT_EQ(s.hidden_neurons, 12u);
+  ASSERT_EQ(c.hidden_layers.size(), 1u);
+  EXPECT_EQ(s.hidden_neurons, c.hidden_layers.front());
   EXPECT_EQ(s.actions, 0u);
   EXPECT_GT(s.temperature, 0.0);
   EXPECT_EQ(s.temperature, cs.temperature());
@@ -503,11 +517,11 @@ TEST(ControlSystemStats, ArchitectureStaysWithinItsBounds) {
 TEST(ControlSystemStats, FixedTemperatureIsReported) {
   fido::ControlSystemConfig c = small_config();
   c.adaptive_temperature = false;
-  c.fixed_temperature = 0.15;
+  c.fixed_temperature = 0.3;
   fido::ControlSystem cs(c);
-  EXPECT_EQ(cs.stats().temperature, 0.15);
+  EXPECT_EQ(cs.stats().temperature, 0.3);
   drive(cs, 2, 1, 10);
-  EXPECT_EQ(cs.stats().temperature, 0.15);
+  EXPECT_EQ(cs.stats().temperature, 0.3);
 }
 
 TEST(ControlSystemStats, NoReplayMemoryWhenReplayAndSearchAreOff) {
@@ -564,7 +578,8 @@ std::string run_isolated(F body, int timeout_s) {
   }
   ::close(out[0]);
   if (WIFSIGNALED(status)) return "crashed with signal " + std::to_string(WTERMSIG(status));
-  if (WEXITSTATUS(status) != 0 && problem.empty()) return "exited with " + std::to_string(WEXITSTATUS(status));
+  if (WEXITSTATUS(status) != 0 && problem.empty())
+    return "exited with " + std::to_string(WEXITSTATUS(status));
   return problem;
 }
 
@@ -573,38 +588,44 @@ std::string run_isolated(F body, int timeout_s) {
 // that from_bytes() refuses). Rejecting such a reward with std::invalid_argument is acceptable.
 TEST(ControlSystemHugeRewards, NeitherHangNorPoisonTheLearner) {
   for (bool replay : {true, false}) {
-    const std::string problem = run_isolated(
-        [replay]() -> std::string {
-          fido::ControlSystemConfig c = small_config();
-          c.experience_replay = replay;
-          fido::ControlSystem cs(c);
-          for (int i = 0; i < 12; ++i) {
-            cs.choose_action({0.1, 0.2});
-            try {
-              cs.reward(i % 2 == 0 ? 1e200 : -1e200, {0.2, 0.1});
-            } catch (const std::invalid_argument&) {
-              cs.reward(0.0, {0.2, 0.1});  // rejected, still pending: reward it normally
+    for (bool alternate : {false, true}) {
+      const std::string problem = run_isolated(
+          [replay, alternate]() -> std::string {
+            fido::ControlSystemConfig c = make_config(2, {-1.0, 0.0}, {1.0, 5.0}, 5);
+            c.experience_replay = replay;
+            fido::ControlSystem cs(c);
+            for (int i = 0; i < 12; ++i) {
+              cs.choose_action({0.1, 0.2});
+              try {
+                cs.reward(alternate && i % 2 == 1 ? -1e200 : 1e200, {0.2, 0.1});
+              } catch (const std::invalid_argument&) {
+                cs.reward(0.0, {0.2, 0.1});  // rejected, still pending: reward it normally
+              }
             }
-          }
-          const fido::LearnerStats s = cs.stats();
-          if (!std::isfinite(s.uncertainty)) return "uncertainty = " + std::to_string(s.uncertainty);
-          if (!(std::isfinite(s.temperature) && s.temperature > 0)) {
-            return "temperature = " + std::to_string(s.temperature);
-          }
-          for (int i = 0; i < 20; ++i) {
-            const std::vector<double> a = cs.choose_action({0.1 * i, 0.2});
-            if (!(a[0] >= -1.0 && a[0] <= 1.0)) return "action " + std::to_string(a[0]);
-            cs.reward(0.5, {0.0, 0.0});
-          }
-          try {
-            fido::ControlSystem::from_bytes(cs.to_bytes());
-          } catch (const std::exception& e) {
-            return std::string("its own model does not load: ") + e.what();
-          }
-          return "";
-        },
-        20);
-    EXPECT_EQ(problem, "") << (replay ? "with" : "without") << " experience replay";
+            const fido::LearnerStats s = cs.stats();
+            if (!std::isfinite(s.uncertainty))
+              return "uncertainty = " + std::to_string(s.uncertainty);
+            if (!(std::isfinite(s.temperature) && s.temperature > 0)) {
+              return "temperature = " + std::to_string(s.temperature);
+            }
+            for (int i = 0; i < 20; ++i) {
+              const std::vector<double> a = cs.choose_action({0.1 * i, 0.2});
+              if (!(a[0] >= -1.0 && a[0] <= 1.0 && a[1] >= 0.0 && a[1] <= 5.0)) {
+                return "action " + std::to_string(a[0]) + ", " + std::to_string(a[1]);
+              }
+              cs.reward(0.5, {0.0, 0.0});
+            }
+            try {
+              fido::ControlSystem::from_bytes(cs.to_bytes());
+            } catch (const std::exception& e) {
+              return std::string("its own model does not load: ") + e.what();
+            }
+            return "";
+          },
+          20);
+      EXPECT_EQ(problem, "") << (replay ? "with" : "without") << " experience replay, rewards "
+                             << (alternate ? "+-1e200" : "+1e200");
+    }
   }
 }
 #endif
@@ -614,8 +635,9 @@ TEST(ControlSystemHugeRewards, NeitherHangNorPoisonTheLearner) {
 
 TEST(ControlSystemReset, BehavesAsNewlyConstructed) {
   fido::ControlSystemConfig c = make_config(2, {-2.0, 0.0}, {2.0, 5.0}, 13);
+  c.architecture_interval = 50;
   fido::ControlSystem trained(c);
-  drive(trained, 2, 77, 120);  // past two architecture-search steps
+  drive(trained, 2, 77, 120);         // past two architecture-search steps
   trained.choose_action({0.1, 0.1});  // leave an action pending: reset() forgets it too
   trained.reset();
   fido::ControlSystem fresh(c);

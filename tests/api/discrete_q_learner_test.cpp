@@ -261,7 +261,11 @@ TEST_F(DiscreteQLearnerBadCall, NonFiniteRewardOrNewState) {
 }
 
 TEST_F(DiscreteQLearnerBadCall, RewardWithoutPendingAction) {
-  expect_rejected([&] { q_.reward(0.5, {0.0, 0.0}); }, "reward() after the pending one was consumed");
+  expect_rejected(
+      [&] {
+        q_.reward(0.5, {0.0, 0.0});
+      },
+      "reward() after the pending one was consumed");
   q_.choose_action({0.0, 0.0});
   q_.reward(0.5, {0.0, 0.0});
   expect_rejected([&] { q_.reward(0.5, {0.0, 0.0}); }, "second reward()");
@@ -326,7 +330,10 @@ TEST(DiscreteQLearnerConfigValidation, RejectsBadFieldsAndNamesThem) {
       {"epsilon", [](fido::DiscreteQLearnerConfig& c) { c.epsilon = kNaN; }},
       {"replay_capacity", [](fido::DiscreteQLearnerConfig& c) { c.replay_capacity = 0; }},
       {"network_steps", [](fido::DiscreteQLearnerConfig& c) { c.network_steps = 0; }},
-      {"hidden_layers", [](fido::DiscreteQLearnerConfig& c) { c.hidden_layers = {12, 0}; }},
+      {"hidden_layers",
+       [](fido::DiscreteQLearnerConfig& c) {
+         c.hidden_layers = {12, 0};
+       }},
       {"exploration",
        [](fido::DiscreteQLearnerConfig& c) { c.exploration = static_cast<fido::Exploration>(9); }},
       {"hidden_activation",
@@ -379,7 +386,8 @@ TEST(ActionGrid, ValuesAreEvenlySpacedFromMinToMax) {
     }
   }
   // Every combination appears: the grid is the Cartesian product.
-  const Actions two = fido::action_grid(std::vector<double>{0.0, 5.0}, std::vector<double>{1.0, 6.0}, 2);
+  const Actions two =
+      fido::action_grid(std::vector<double>{0.0, 5.0}, std::vector<double>{1.0, 6.0}, 2);
   const std::set<std::vector<double>> got(two.begin(), two.end());
   EXPECT_EQ(got, (std::set<std::vector<double>>{{0.0, 5.0}, {0.0, 6.0}, {1.0, 5.0}, {1.0, 6.0}}));
 }
@@ -414,15 +422,18 @@ TEST(ActionGrid, FeedsADiscreteQLearner) {
 // stats()
 
 TEST(DiscreteQLearnerStats, FreshLearner) {
-  fido::DiscreteQLearner q(small_config());
+  const fido::DiscreteQLearnerConfig c = small_config();
+  fido::DiscreteQLearner q(c);
   const fido::LearnerStats s = q.stats();
   EXPECT_EQ(s.actions, 9u);
   EXPECT_EQ(s.wires, 0u);
-  EXPECT_EQ(s.hidden_neurons, 12u);
+  ASSERT_EQ(c.hidden_layers.size(), 1u);
+  EXPECT_EQ(s.hidden_neurons, c.hidden_layers.front());
   EXPECT_EQ(s.rewards, 0u);
   EXPECT_EQ(s.replay_size, 0u);
   EXPECT_EQ(s.architecture_changes, 0u);
-  EXPECT_EQ(s.temperature, 0.15);
+  EXPECT_EQ(s.temperature, c.temperature);
+  EXPECT_GT(s.temperature, 0.0);
 }
 
 TEST(DiscreteQLearnerStats, CountsRewardsAndFillsReplayToCapacity) {
@@ -438,7 +449,8 @@ TEST(DiscreteQLearnerStats, CountsRewardsAndFillsReplayToCapacity) {
     ASSERT_EQ(s.replay_size, std::min<std::size_t>(i, 20));
     ASSERT_GT(s.temperature, 0.0);
     ASSERT_TRUE(std::isfinite(s.uncertainty) && s.uncertainty >= 0.0) << s.uncertainty;
-    ASSERT_EQ(s.hidden_neurons, 12u);
+    ASSERT_EQ(s.hidden_neurons, c.hidden_layers.front());
+    ASSERT_EQ(s.actions, 9u);
   }
   EXPECT_THROW(q.reward(0.0, {0.0, 0.0}), std::invalid_argument);
   EXPECT_EQ(q.stats().rewards, 60u);
@@ -453,6 +465,28 @@ TEST(DiscreteQLearnerStats, HiddenNeuronsFollowTheConfig) {
   drive(q, 2, 1, 10);
   EXPECT_EQ(q.stats().replay_size, 0u);
   EXPECT_EQ(q.stats().rewards, 10u);
+}
+
+// The contract takes any finite reward. Rewards of 1e200 overflow the squared TD error; the learner
+// must not end up with NaN or infinity inside it, which would also make to_bytes() write a model
+// that from_bytes() refuses. Rejecting such a reward with std::invalid_argument is acceptable.
+TEST(DiscreteQLearnerHugeRewards, DoNotPoisonTheLearner) {
+  const fido::DiscreteQLearnerConfig c = small_config();
+  fido::DiscreteQLearner q(c);
+  for (int i = 0; i < 12; ++i) {
+    q.choose_action({0.1, 0.2});
+    try {
+      q.reward(i % 2 == 0 ? 1e200 : -1e200, {0.2, 0.1});
+    } catch (const std::invalid_argument&) {
+      q.reward(0.0, {0.2, 0.1});  // rejected, still pending: reward it normally
+    }
+  }
+  EXPECT_TRUE(std::isfinite(q.stats().uncertainty)) << q.stats().uncertainty;
+  for (int i = 0; i < 20; ++i) {
+    ASSERT_GE(index_of(q.choose_action({0.1 * i, 0.2}), c.actions), 0);
+    q.reward(0.5, {0.0, 0.0});
+  }
+  EXPECT_NO_THROW(fido::DiscreteQLearner::from_bytes(q.to_bytes()));
 }
 
 // ------------------------------------------------------------------------------------------------

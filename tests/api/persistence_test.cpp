@@ -63,7 +63,8 @@ std::uint32_t read_u32(const Bytes& b, std::size_t at) {
 }
 
 void write_u32(Bytes& b, std::size_t at, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) b[at + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(v >> (8 * i));
+  for (int i = 0; i < 4; ++i)
+    b[at + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(v >> (8 * i));
 }
 
 // Recomputes the CRC-32 trailer (model_format.h: the last 4 bytes cover every byte before them).
@@ -79,7 +80,8 @@ Bytes with_version(Bytes b, std::uint32_t version) {
 
 void write_file(const fs::path& file, const Bytes& bytes) {
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
   ASSERT_TRUE(out.good()) << "cannot write " << file;
 }
 
@@ -97,7 +99,8 @@ class TempDir {
     std::replace(base.begin(), base.end(), '/', '_');
     const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
     for (int i = 0;; ++i) {
-      path_ = fs::temp_directory_path() / (base + "_" + std::to_string(stamp) + "_" + std::to_string(i));
+      path_ = fs::temp_directory_path() /
+              (base + "_" + std::to_string(stamp) + "_" + std::to_string(i));
       if (fs::create_directory(path_)) break;  // false when it exists: someone else's, try the next
     }
   }
@@ -113,7 +116,8 @@ class TempDir {
   // The names in the folder, sorted.
   std::vector<std::string> entries() const {
     std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(path_)) names.push_back(e.path().filename().string());
+    for (const auto& e : fs::directory_iterator(path_))
+      names.push_back(e.path().filename().string());
     std::sort(names.begin(), names.end());
     return names;
   }
@@ -163,8 +167,10 @@ void expect_same_trace(const Trace& a, const Trace& b) {
 }
 
 void expect_same_stats(const fido::LearnerStats& a, const fido::LearnerStats& b) {
-  EXPECT_EQ(std::bit_cast<std::uint64_t>(a.uncertainty), std::bit_cast<std::uint64_t>(b.uncertainty));
-  EXPECT_EQ(std::bit_cast<std::uint64_t>(a.temperature), std::bit_cast<std::uint64_t>(b.temperature));
+  EXPECT_EQ(std::bit_cast<std::uint64_t>(a.uncertainty),
+            std::bit_cast<std::uint64_t>(b.uncertainty));
+  EXPECT_EQ(std::bit_cast<std::uint64_t>(a.temperature),
+            std::bit_cast<std::uint64_t>(b.temperature));
   EXPECT_EQ(a.hidden_neurons, b.hidden_neurons);
   EXPECT_EQ(a.wires, b.wires);
   EXPECT_EQ(a.actions, b.actions);
@@ -195,7 +201,8 @@ std::string model_error_of(F load, const std::string& what) {
 }
 
 bool names_a_problem(const std::string& message) {
-  for (const char* hint : {"truncated", "corrupted", "checksum", "magic", "version", "unexpected bytes"}) {
+  for (const char* hint :
+       {"truncated", "corrupted", "checksum", "magic", "version", "unexpected bytes"}) {
     if (contains(message, hint)) return true;
   }
   return false;
@@ -210,7 +217,8 @@ fido::ControlSystemConfig cs_config(std::uint64_t seed) {
   c.action_min = {-1.0, 0.0};
   c.action_max = {1.0, 5.0};
   c.seed = seed;
-  c.replay_capacity = 100;  // smaller than the training run, so the ring buffer has wrapped
+  c.replay_capacity = 100;       // smaller than the training run, so the ring buffer has wrapped
+  c.architecture_interval = 50;  // two architecture-search steps in the 120 training rewards
   return c;
 }
 
@@ -232,7 +240,9 @@ struct Kind<fido::ControlSystem> {
   using Other = fido::DiscreteQLearner;
   static constexpr const char* kName = "ControlSystem";
   static constexpr const char* kOtherName = "DiscreteQLearner";
-  static fido::ControlSystem make(std::uint64_t seed = 5) { return fido::ControlSystem(cs_config(seed)); }
+  static fido::ControlSystem make(std::uint64_t seed = 5) {
+    return fido::ControlSystem(cs_config(seed));
+  }
   // The greedy action is inside the loaded learner's own box.
   static bool action_is_valid(const fido::ControlSystem& l, const std::vector<double>& a) {
     const auto& c = l.config();
@@ -258,7 +268,7 @@ struct Kind<fido::DiscreteQLearner> {
   }
 };
 
-// 120 rewards: past two architecture-search steps (every 50 by default) and a wrapped replay ring.
+// 120 rewards: past two architecture-search steps and a wrapped replay ring.
 template <class L>
 L trained(std::uint64_t seed = 5) {
   L learner = Kind<L>::make(seed);
@@ -362,10 +372,10 @@ TYPED_TEST(Persistence, TruncatedBytesAreRejected) {
   const Bytes bytes = trained<TypeParam>().to_bytes();
   const std::size_t n = bytes.size();
   ASSERT_GT(n, 1000u);
-  for (std::size_t cut : {std::size_t{0}, std::size_t{1}, std::size_t{7}, std::size_t{8},
-                          std::size_t{12}, std::size_t{16}, std::size_t{23}, std::size_t{24},
-                          std::size_t{27}, std::size_t{28}, std::size_t{29}, std::size_t{100}, n / 3,
-                          n / 2, n - 100, n - 5, n - 4, n - 3, n - 1}) {
+  for (std::size_t cut :
+       {std::size_t{0}, std::size_t{1}, std::size_t{7}, std::size_t{8}, std::size_t{12},
+        std::size_t{16}, std::size_t{23}, std::size_t{24}, std::size_t{27}, std::size_t{28},
+        std::size_t{29}, std::size_t{100}, n / 3, n / 2, n - 100, n - 5, n - 4, n - 3, n - 1}) {
     const std::span<const std::uint8_t> prefix(bytes.data(), cut);
     const std::string m =
         model_error_of([&] { TypeParam::from_bytes(prefix); }, "cut at " + std::to_string(cut));
@@ -430,7 +440,8 @@ TYPED_TEST(Persistence, FlippedByteInAFileIsRejectedNamingTheFile) {
     Bytes bad = good;
     bad[i] ^= 0x5A;
     write_file(file, bad);
-    const std::string m = model_error_of([&] { TypeParam::load(file); }, "flipped byte " + std::to_string(i));
+    const std::string m =
+        model_error_of([&] { TypeParam::load(file); }, "flipped byte " + std::to_string(i));
     EXPECT_TRUE(contains(m, file.string())) << m;
     EXPECT_TRUE(names_a_problem(m)) << m;
   }
@@ -489,7 +500,8 @@ TYPED_TEST(Persistence, NewerVersionIsRejected) {
   const Bytes good = trained<TypeParam>().to_bytes();
   for (std::uint32_t v : {2u, 17u, 0xFFFFFFFFu}) {
     const Bytes newer = with_version(good, v);
-    const std::string m = model_error_of([&] { TypeParam::from_bytes(newer); }, "version " + std::to_string(v));
+    const std::string m =
+        model_error_of([&] { TypeParam::from_bytes(newer); }, "version " + std::to_string(v));
     EXPECT_TRUE(contains(m, "<memory>")) << m;
     EXPECT_TRUE(contains(m, "newer")) << m;
     EXPECT_TRUE(contains(m, std::to_string(v))) << "the message gives the version: " << m;
@@ -513,7 +525,8 @@ TYPED_TEST(Persistence, TheOtherLearnersModelIsRejected) {
   const Bytes foreign = trained<Other>().to_bytes();
   const std::string m = model_error_of([&] { TypeParam::from_bytes(foreign); }, "other kind");
   EXPECT_TRUE(contains(m, "<memory>")) << m;
-  EXPECT_TRUE(contains(m, Kind<TypeParam>::kOtherName)) << "the message says what the data holds: " << m;
+  EXPECT_TRUE(contains(m, Kind<TypeParam>::kOtherName))
+      << "the message says what the data holds: " << m;
 
   TempDir dir;
   const fs::path file = dir / "other.fido";

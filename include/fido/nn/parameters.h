@@ -25,6 +25,7 @@ struct Parameters {
   // Resizes to the shape of `other` (values become zero).
   void zeros_like(const Parameters& other);
   bool same_shape(const Parameters& other) const;
+  bool all_finite() const;
 
   // this += scale * other (shapes must match).
   void add_scaled(const Parameters& other, Scalar scale);

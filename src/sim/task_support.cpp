@@ -1,0 +1,49 @@
+#include "task_support.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace fido::sim::detail {
+
+TaskSpec make_spec(std::string name, std::size_t state_dims, std::vector<double> action_min,
+                   std::vector<double> action_max) {
+  TaskSpec spec;
+  spec.name = std::move(name);
+  spec.state_dims = state_dims;
+  spec.action_min = std::move(action_min);
+  spec.action_max = std::move(action_max);
+  return spec;
+}
+
+void check_action(std::span<const double> action, const TaskSpec& spec, const char* caller,
+                  double* out) {
+  const std::size_t n = spec.action_min.size();
+  if (action.size() != n) {
+    throw std::invalid_argument(spec.name + " " + caller + ": expected an action of " +
+                                std::to_string(n) + " values, got " +
+                                std::to_string(action.size()));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(action[i])) {
+      throw std::invalid_argument(spec.name + " " + caller + ": action[" + std::to_string(i) +
+                                  "] is not finite");
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    out[i] = std::clamp(action[i], spec.action_min[i], spec.action_max[i]);
+  }
+}
+
+Vec2 draw_target(Rng& rng, Vec2 centre) {
+  for (;;) {
+    const double r = kPlacementRadius * std::sqrt(rng.uniform());
+    const double angle = 2.0 * kPi * rng.uniform();
+    if (r >= kReachDistance) return centre + r * unit(angle);
+  }
+}
+
+double draw_heading(Rng& rng) { return kPi - 2.0 * kPi * rng.uniform(); }
+
+}  // namespace fido::sim::detail

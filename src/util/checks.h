@@ -1,0 +1,30 @@
+// Argument checks shared by the learners and configs: each throws std::invalid_argument with a
+// message that names the owner, the field and the bad value, and changes nothing.
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "fido/scalar.h"
+
+namespace fido::util {
+
+// "<owner>.<field> = <value>: <rule>"
+[[noreturn]] void fail_field(std::string_view owner, std::string_view field, std::string_view value,
+                             std::string_view rule);
+inline void require_field(bool ok, std::string_view owner, std::string_view field, double value,
+                          std::string_view rule) {
+  if (!ok) fail_field(owner, field, std::to_string(value), rule);
+}
+
+// Checks that `values` has `dims` finite entries, then copies them into `into` (already sized).
+// `owner` and `what` name the caller and the argument in the message.
+void copy_finite_state(std::string_view owner, std::string_view what, std::span<const double> values,
+                       std::size_t dims, Vector& into);
+
+// Throws unless `reward` is finite and |reward| <= kMaxRewardMagnitude.
+void check_reward(std::string_view owner, double reward);
+
+}  // namespace fido::util
