@@ -2,7 +2,8 @@
 # Sets everything up on a fresh Debian 12 machine (as root) and runs the main job.
 #   1. installs the Debian packages the build needs (skipped when they are all present),
 #   2. configures and builds into build/ (Release),
-#   3. runs the main job: the README's first program, which trains Fido on the Flash task.
+#   3. runs the main job: `fido bench --quick`, the paper's five tasks for Fido and the discrete
+#      baseline (100 seeded runs each, about 15 s on 2 cores).
 # Environment: FIDO_BUILD_DIR (default build), FIDO_JOBS (default: number of cores),
 # FIDO_SKIP_MAIN=1 to stop after building.
 set -euo pipefail
@@ -27,5 +28,5 @@ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$build" -j "$jobs"
 
 if [[ "${FIDO_SKIP_MAIN:-0}" != 1 ]]; then
-  "$build"/examples/fido_hello
+  "$build"/src/cli/fido bench --quick
 fi

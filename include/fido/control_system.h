@@ -94,7 +94,9 @@ struct ControlSystemConfig {
   // sequence) with equal q, instead of all near the box centre.
   bool spread_initial_wires = true;
 
-  // Throws std::invalid_argument naming the first bad field and its value.
+  // Throws std::invalid_argument naming the first bad field and its value. Besides the rules
+  // given with each field, every count has a generous upper bound (e.g. 1000 network_steps,
+  // kMaxDimensions state or action dimensions) so that no config can make a call run forever.
   void validate() const;
   std::size_t action_dims() const { return action_min.size(); }
   std::size_t initial_wires() const { return wires != 0 ? wires : 2 * action_dims() + 2; }

@@ -25,6 +25,9 @@ namespace fido {
 // taking it would push the network's squared errors towards overflow.
 inline constexpr double kMaxRewardMagnitude = 1e6;
 
+// The most state or action dimensions a learner accepts.
+inline constexpr std::size_t kMaxDimensions = 65536;
+
 // A snapshot of a learner's internals for displays and benchmarks.
 struct LearnerStats {
   double uncertainty = 0.0;  // paper §3.2: mean squared change of the wires at the last reward

@@ -19,6 +19,31 @@ void require(bool ok, const char* field, double value, const char* rule) {
   util::require_field(ok, kOwner, field, value, rule);
 }
 
+// Upper bounds on every count that sets work or memory per call. They sit far above any useful
+// value; their job is to turn a corrupted or mistyped config (a model file whose checksum was
+// repaired, say) into an error instead of a call that never returns.
+void check_work_bounds(const ControlSystemConfig& c) {
+  const auto cap = [](std::size_t value, std::size_t limit, const char* field) {
+    if (value > limit) {
+      util::fail_field(kOwner, field, std::to_string(value),
+                       ("must be <= " + std::to_string(limit)).c_str());
+    }
+  };
+  cap(c.state_dims, kMaxDimensions, "state_dims");
+  cap(c.action_min.size(), kMaxDimensions, "action_min");
+  cap(c.hidden_layers.size(), 16, "hidden_layers");
+  cap(c.max_hidden, 4096, "max_hidden");
+  cap(c.max_wires, 1024, "max_wires");
+  cap(c.wire_steps, 1000, "wire_steps");
+  cap(c.network_steps, 1000, "network_steps");
+  cap(c.random_candidates, 4096, "random_candidates");
+  cap(c.local_candidates, 4096, "local_candidates");
+  cap(c.replay_capacity, std::size_t{1} << 20, "replay_capacity");
+  cap(c.replay_max, 4096, "replay_max");
+  cap(c.spsa_sample, 4096, "spsa_sample");
+  cap(c.spsa_epochs, 100, "spsa_epochs");
+}
+
 }  // namespace
 
 void ControlSystemConfig::validate() const {
@@ -83,6 +108,7 @@ void ControlSystemConfig::validate() const {
           spsa_perturbation, "must be >= 1 (units of neurons and wires)");
   require(spsa_sample >= 2, "spsa_sample", static_cast<double>(spsa_sample), "must be >= 2");
   require(spsa_epochs >= 1, "spsa_epochs", static_cast<double>(spsa_epochs), "must be >= 1");
+  check_work_bounds(*this);
 }
 
 }  // namespace fido

@@ -65,6 +65,21 @@ void DiscreteQLearnerConfig::validate() const {
   require(std::isfinite(temperature) && temperature > 0, "temperature", temperature, "must be > 0");
   require(epsilon >= 0 && epsilon <= 1, "epsilon", epsilon, "must be in [0, 1]");
   require(replay_capacity >= 1, "replay_capacity", static_cast<double>(replay_capacity), "must be >= 1");
+  // Generous upper bounds on what sets work or memory per call (see ControlSystemConfig).
+  require(state_dims <= kMaxDimensions, "state_dims", static_cast<double>(state_dims), "must be <= 65536");
+  require(action_dims() <= kMaxDimensions, "actions[0]", static_cast<double>(action_dims()),
+          "must have <= 65536 values");
+  require(actions.size() <= 65536, "actions", static_cast<double>(actions.size()), "must be <= 65536 actions");
+  require(hidden_layers.size() <= 16, "hidden_layers", static_cast<double>(hidden_layers.size()),
+          "must have <= 16 layers");
+  for (std::size_t width : hidden_layers) {
+    require(width <= 4096, "hidden_layers[]", static_cast<double>(width), "must be <= 4096");
+  }
+  require(network_steps <= 1000, "network_steps", static_cast<double>(network_steps), "must be <= 1000");
+  require(replay_capacity <= (std::size_t{1} << 20), "replay_capacity",
+          static_cast<double>(replay_capacity), "must be <= 1048576");
+  require(replays_per_reward <= 4096, "replays_per_reward", static_cast<double>(replays_per_reward),
+          "must be <= 4096");
 }
 
 std::vector<std::vector<double>> action_grid(std::span<const double> action_min,

@@ -1,0 +1,362 @@
+#include "fido/bench/report.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <vector>
+
+#include "fido/bench/learners.h"
+
+namespace fido::bench {
+namespace {
+
+using Row = std::vector<std::string>;
+
+std::string printf_string(const char* format, double value) {
+  std::array<char, 64> buffer{};
+  std::snprintf(buffer.data(), buffer.size(), format, value);
+  return buffer.data();
+}
+
+// Display width: UTF-8 code points ("µs" is two).
+std::size_t display_width(std::string_view text) {
+  return static_cast<std::size_t>(std::count_if(
+      text.begin(), text.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
+}
+
+// A plain-text table: the first column left-aligned, the others right-aligned.
+std::string render_table(const std::string& title, const Row& header, const std::vector<Row>& rows,
+                         const std::string& footer = "") {
+  std::vector<std::size_t> widths(header.size(), 0);
+  auto widen = [&](const Row& row) {
+    for (std::size_t c = 0; c < row.size() && c < widths.size(); ++c) {
+      widths[c] = std::max(widths[c], display_width(row[c]));
+    }
+  };
+  widen(header);
+  for (const auto& row : rows) widen(row);
+
+  std::ostringstream out;
+  auto line = [&](const Row& row) {
+    for (std::size_t c = 0; c < widths.size(); ++c) {
+      const std::string cell = c < row.size() ? row[c] : "";
+      const std::string pad(widths[c] - display_width(cell), ' ');
+      if (c > 0) out << "  ";
+      out << (c == 0 ? cell + pad : pad + cell);
+    }
+    out << '\n';
+  };
+  out << title << '\n';
+  line(header);
+  std::size_t total = 0;
+  for (auto w : widths) total += w;
+  out << std::string(total + 2 * (widths.size() - 1), '-') << '\n';
+  for (const auto& row : rows) line(row);
+  if (!footer.empty()) out << footer << '\n';
+  return out.str();
+}
+
+std::string format_time(double us) {
+  if (us >= 1000.0) return printf_string("%.2f ms", us / 1000.0);
+  return printf_string("%.1f µs", us);
+}
+
+std::string format_time_pair(double mean_us, double p99_us) {
+  return format_time(mean_us) + " (p99 " + format_time(p99_us) + ")";
+}
+
+std::string setup_line(const BenchResult& r) {
+  return std::to_string(r.runs) + " runs per task, cap " + std::to_string(r.cap) +
+         " reward iterations, base seed " + std::to_string(r.base_seed);
+}
+
+bool has_learner(const BenchResult& r, const LearnerSpec& spec) {
+  return std::find(r.learners.begin(), r.learners.end(), spec) != r.learners.end();
+}
+
+// Three decimals, as the nearest double to the decimal, so that the JSON shows "3.57", not
+// "3.5700000000000003".
+double round_3(double value) { return std::strtod(printf_string("%.3f", value).c_str(), nullptr); }
+
+nlohmann::ordered_json optional_json(const std::optional<std::size_t>& value) {
+  return value ? nlohmann::ordered_json(*value) : nlohmann::ordered_json(nullptr);
+}
+
+nlohmann::ordered_json discrete_settings_json() {
+  const DiscreteQLearnerConfig c;
+  nlohmann::ordered_json j;
+  j["levels_per_dimension"] = kDiscreteLevels;
+  j["hidden_layers"] = c.hidden_layers;
+  j["trainer"] = c.trainer.kind == nn::TrainerKind::adam       ? "adam"
+                 : c.trainer.kind == nn::TrainerKind::adadelta ? "adadelta"
+                                                               : "sgd";
+  j["trainer_learning_rate"] = c.trainer.learning_rate;
+  j["learning_rate"] = c.learning_rate;
+  j["discount"] = c.discount;
+  j["network_steps"] = c.network_steps;
+  j["exploration"] = c.exploration == Exploration::boltzmann ? "boltzmann" : "epsilon_greedy";
+  j["temperature"] = c.temperature;
+  j["epsilon"] = c.epsilon;
+  j["experience_replay"] = c.experience_replay;
+  j["replay_capacity"] = c.replay_capacity;
+  j["replays_per_reward"] = c.replays_per_reward;
+  j["text"] = discrete_settings_text();
+  return j;
+}
+
+std::string xml_escape(std::string_view text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// 1, 2 or 5 times a power of ten, at least `raw`.
+double nice_step(double raw) {
+  const double magnitude = std::pow(10.0, std::floor(std::log10(std::max(raw, 1e-12))));
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (m * magnitude >= raw) return m * magnitude;
+  }
+  return 10.0 * magnitude;
+}
+
+}  // namespace
+
+std::string format_median(std::optional<std::size_t> median, std::size_t cap) {
+  return median ? std::to_string(*median) : "> " + std::to_string(cap);
+}
+
+std::string format_ratio(std::optional<std::size_t> fido, std::optional<std::size_t> discrete,
+                         std::size_t cap) {
+  const auto c = static_cast<double>(cap);
+  if (fido && discrete) {
+    return printf_string("%.1f", static_cast<double>(*discrete) / static_cast<double>(*fido));
+  }
+  if (fido) return "> " + printf_string("%.1f", c / static_cast<double>(*fido));
+  if (discrete) return "< " + printf_string("%.1f", static_cast<double>(*discrete) / c);
+  return "n/a";
+}
+
+std::string learner_table(const BenchResult& result, std::string_view learner) {
+  std::vector<Row> rows;
+  for (const auto& task : result.tasks) {
+    const PairSummary* s = result.find(task, learner);
+    if (s == nullptr) continue;
+    rows.push_back({s->task, format_median(s->median_iterations, result.cap),
+                    format_time_pair(s->mean_action_us, s->p99_action_us),
+                    format_time_pair(s->mean_train_us, s->p99_train_us),
+                    std::to_string(s->solved) + "/" + std::to_string(s->runs),
+                    format_median(s->p90_iterations, result.cap)});
+  }
+  if (rows.empty()) return "";
+  return render_table("Table 1: " + std::string(learner) + " (" + setup_line(result) + ")",
+                      {"Task", "Learning iterations (median)", "Action selection",
+                       "Training time per iteration", "Solved", "p90 iterations"},
+                      rows);
+}
+
+std::string comparison_table(const BenchResult& result) {
+  const std::string fido = learner_name({LearnerKind::fido, Ablation::none});
+  const std::string discrete = learner_name({LearnerKind::discrete, Ablation::none});
+  std::vector<Row> rows;
+  for (const auto& task : result.tasks) {
+    const PairSummary* f = result.find(task, fido);
+    const PairSummary* d = result.find(task, discrete);
+    if (f == nullptr || d == nullptr) continue;
+    rows.push_back({task, format_median(f->median_iterations, result.cap),
+                    format_median(d->median_iterations, result.cap),
+                    format_ratio(f->median_iterations, d->median_iterations, result.cap)});
+  }
+  if (rows.empty()) return "";
+  return render_table(
+      "Table 2: Fido vs discrete Q-learning, median learning iterations (" + setup_line(result) +
+          ")",
+      {"Task", "Fido", "Discrete", "Ratio (discrete / Fido)"}, rows,
+      "\"> " + std::to_string(result.cap) +
+          "\": more than half of the runs unsolved within the cap; the ratio is then a bound.");
+}
+
+std::string ablation_table(const BenchResult& result) {
+  std::vector<LearnerSpec> columns;
+  const LearnerSpec fido{LearnerKind::fido, Ablation::none};
+  if (has_learner(result, fido)) columns.push_back(fido);
+  bool any_ablation = false;
+  for (Ablation a : all_ablations()) {
+    const LearnerSpec spec{LearnerKind::fido, a};
+    if (has_learner(result, spec)) {
+      columns.push_back(spec);
+      any_ablation = true;
+    }
+  }
+  if (!any_ablation) return "";
+
+  Row header = {"Task"};
+  for (const auto& spec : columns) header.push_back(learner_name(spec));
+  std::vector<Row> rows;
+  for (const auto& task : result.tasks) {
+    Row row = {task};
+    for (const auto& spec : columns) {
+      const PairSummary* s = result.find(task, learner_name(spec));
+      row.push_back(s == nullptr ? "" : format_median(s->median_iterations, result.cap) + " (" +
+                                            std::to_string(s->solved) + " solved)");
+    }
+    rows.push_back(std::move(row));
+  }
+  std::string footer = "Median learning iterations (runs solved). ";
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    footer += (i ? "; " : "") + learner_name(columns[i]) + ": " +
+              std::string(ablation_description(columns[i].ablation));
+  }
+  return render_table("Ablations: Fido with one mechanism switched off (" + setup_line(result) + ")",
+                      header, rows, footer + ".");
+}
+
+std::string report_text(const BenchResult& result) {
+  std::string out;
+  auto add = [&out](const std::string& part) {
+    if (part.empty()) return;
+    if (!out.empty()) out += '\n';
+    out += part;
+  };
+  for (const auto& spec : result.learners) {
+    if (spec.ablation == Ablation::none) add(learner_table(result, learner_name(spec)));
+  }
+  add(comparison_table(result));
+  add(ablation_table(result));
+  if (has_learner(result, {LearnerKind::discrete, Ablation::none})) {
+    add(discrete_settings_text() + "\n");
+  }
+  return out;
+}
+
+std::string bench_json(const BenchResult& result, int indent) {
+  nlohmann::ordered_json doc;
+  doc["base_seed"] = result.base_seed;
+  doc["runs"] = result.runs;
+  doc["cap"] = result.cap;
+  auto results = nlohmann::ordered_json::array();
+  for (const auto& s : result.results) {
+    nlohmann::ordered_json j;
+    j["task"] = s.task;
+    j["learner"] = s.learner;
+    j["runs"] = s.runs;
+    j["solved"] = s.solved;
+    j["median_iterations"] = optional_json(s.median_iterations);
+    j["p90_iterations"] = optional_json(s.p90_iterations);
+    j["mean_action_us"] = round_3(s.mean_action_us);
+    j["p99_action_us"] = round_3(s.p99_action_us);
+    j["mean_train_us"] = round_3(s.mean_train_us);
+    j["p99_train_us"] = round_3(s.p99_train_us);
+    j["ablation"] = s.spec.ablation == Ablation::none
+                        ? nlohmann::ordered_json(nullptr)
+                        : nlohmann::ordered_json(std::string(ablation_name(s.spec.ablation)));
+    results.push_back(std::move(j));
+  }
+  doc["results"] = std::move(results);
+  if (has_learner(result, {LearnerKind::discrete, Ablation::none})) {
+    doc["discrete_settings"] = discrete_settings_json();
+  }
+  return doc.dump(indent) + "\n";
+}
+
+std::string learning_curves_svg(const BenchResult& result) {
+  constexpr double kWidth = 900;
+  constexpr double kLeft = 70, kRight = 250, kTop = 40, kBottom = 60;
+  constexpr double kPlotW = kWidth - kLeft - kRight, kPlotH = 420;
+  constexpr double kLegendRow = 18;  // px per legend entry; a long legend makes the image taller
+  const double height = std::max(kTop + kPlotH + kBottom,
+                                  kTop + 20 + kLegendRow * static_cast<double>(result.results.size()));
+  constexpr std::array<const char*, 10> kColors = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
+                                                   "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
+                                                   "#bcbd22", "#17becf"};
+  constexpr std::array<const char*, 4> kDashes = {"", "6 4", "2 3", "8 3 2 3"};
+  const double cap = static_cast<double>(std::max<std::size_t>(result.cap, 1));
+  auto x_of = [&](double iteration) { return kLeft + kPlotW * iteration / cap; };
+  auto y_of = [&](double share) { return kTop + kPlotH * (1.0 - share); };
+  auto num = [](double v) { return printf_string("%.2f", v); };
+
+  std::ostringstream svg;
+  svg << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << kWidth << "\" height=\""
+      << height << "\" viewBox=\"0 0 " << kWidth << ' ' << height
+      << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
+      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+      << "<text x=\"" << kLeft + kPlotW / 2 << "\" y=\"22\" text-anchor=\"middle\" "
+      << "font-size=\"15\">Share of runs solved by reward iteration (" << result.runs
+      << " runs, base seed " << result.base_seed << ")</text>\n";
+
+  // Grid, ticks and tick labels.
+  const double x_step = nice_step(cap / 5.0);
+  for (double x = 0; x <= cap + 1e-9; x += x_step) {
+    svg << "<line x1=\"" << num(x_of(x)) << "\" y1=\"" << kTop << "\" x2=\"" << num(x_of(x))
+        << "\" y2=\"" << kTop + kPlotH << "\" stroke=\"#e0e0e0\"/>\n"
+        << "<text x=\"" << num(x_of(x)) << "\" y=\"" << kTop + kPlotH + 18
+        << "\" text-anchor=\"middle\">" << x << "</text>\n";
+  }
+  for (int i = 0; i <= 4; ++i) {
+    const double share = i / 4.0;
+    svg << "<line x1=\"" << kLeft << "\" y1=\"" << num(y_of(share)) << "\" x2=\""
+        << kLeft + kPlotW << "\" y2=\"" << num(y_of(share)) << "\" stroke=\"#e0e0e0\"/>\n"
+        << "<text x=\"" << kLeft - 8 << "\" y=\"" << num(y_of(share) + 4)
+        << "\" text-anchor=\"end\">" << i * 25 << "%</text>\n";
+  }
+  // Axes and titles.
+  svg << "<line x1=\"" << kLeft << "\" y1=\"" << kTop + kPlotH << "\" x2=\"" << kLeft + kPlotW
+      << "\" y2=\"" << kTop + kPlotH << "\" stroke=\"black\"/>\n"
+      << "<line x1=\"" << kLeft << "\" y1=\"" << kTop << "\" x2=\"" << kLeft << "\" y2=\""
+      << kTop + kPlotH << "\" stroke=\"black\"/>\n"
+      << "<text x=\"" << kLeft + kPlotW / 2 << "\" y=\"" << kTop + kPlotH + 45
+      << "\" text-anchor=\"middle\">reward iteration</text>\n"
+      << "<text x=\"18\" y=\"" << kTop + kPlotH / 2 << "\" text-anchor=\"middle\" "
+      << "transform=\"rotate(-90 18 " << kTop + kPlotH / 2 << ")\">runs solved</text>\n";
+
+  // One line per pair: colour by task, dash by learner; legend on the right.
+  double legend_y = kTop + 8;
+  for (const auto& s : result.results) {
+    const auto task_index = static_cast<std::size_t>(
+        std::find(result.tasks.begin(), result.tasks.end(), s.task) - result.tasks.begin());
+    const auto learner_index = static_cast<std::size_t>(
+        std::find(result.learners.begin(), result.learners.end(), s.spec) -
+        result.learners.begin());
+    const char* color = kColors[task_index % kColors.size()];
+    const char* dash = kDashes[learner_index % kDashes.size()];
+    const std::string dash_attr =
+        *dash ? std::string(" stroke-dasharray=\"") + dash + "\"" : std::string();
+
+    svg << "<polyline fill=\"none\" stroke=\"" << color << "\" stroke-width=\"1.8\"" << dash_attr
+        << " points=\"" << num(x_of(0)) << ',' << num(y_of(0));
+    double previous = 0.0;
+    for (std::size_t i = 1; i <= s.solved_share.size(); ++i) {
+      const double share = s.solved_share[i - 1];
+      if (share != previous || i == s.solved_share.size()) {
+        // A step: hold the previous share up to this iteration, then rise.
+        svg << ' ' << num(x_of(static_cast<double>(i))) << ',' << num(y_of(previous)) << ' '
+            << num(x_of(static_cast<double>(i))) << ',' << num(y_of(share));
+        previous = share;
+      }
+    }
+    svg << "\"/>\n";
+
+    const double lx = kLeft + kPlotW + 20;
+    svg << "<line x1=\"" << lx << "\" y1=\"" << legend_y << "\" x2=\"" << lx + 30 << "\" y2=\""
+        << legend_y << "\" stroke=\"" << color << "\" stroke-width=\"1.8\"" << dash_attr << "/>\n"
+        << "<text x=\"" << lx + 38 << "\" y=\"" << legend_y + 4 << "\">"
+        << xml_escape(s.task + " / " + s.learner) << "</text>\n";
+    legend_y += kLegendRow;
+  }
+  svg << "</svg>\n";
+  return svg.str();
+}
+
+}  // namespace fido::bench

@@ -1,0 +1,241 @@
+#include "cli.h"
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "fido/bench/report.h"
+#include "fido/version.h"
+#include "progress_bar.h"
+
+namespace fido::cli {
+namespace {
+
+// A bad command line, detected after CLI11's parse; its message is one line.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The `bench` subcommand's options as typed; numbers are parsed by parse_count() so that "-5"
+// or "3x" are refused rather than wrapped around.
+struct BenchOptions {
+  std::vector<std::string> tasks;
+  std::string learner = "both";
+  std::string runs = "400";
+  std::string seed = "1";
+  std::string cap = "500";
+  std::string jobs;
+  std::string json_file;
+  std::string plot_file;
+  bool quick = false;
+  bool ablate = false;
+};
+
+std::uint64_t parse_count(std::string_view option, const std::string& text, std::uint64_t min) {
+  std::uint64_t value = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (text.empty() || ec != std::errc() || ptr != end) {
+    throw UsageError(std::string(option) + ": '" + text + "' is not a whole number");
+  }
+  if (value < min) {
+    throw UsageError(std::string(option) + ": must be at least " + std::to_string(min) +
+                     ", got " + text);
+  }
+  return value;
+}
+
+std::string join(const std::vector<std::string>& items, std::string_view separator) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i) out += separator;
+    out += items[i];
+  }
+  return out;
+}
+
+// "all" (anywhere) means every task; otherwise the names in order, without repeats.
+std::vector<std::string> resolve_tasks(const std::vector<std::string>& requested,
+                                       const TaskRegistry& registry) {
+  if (requested.empty() ||
+      std::find(requested.begin(), requested.end(), "all") != requested.end()) {
+    return registry.names;
+  }
+  std::vector<std::string> tasks;
+  for (const auto& name : requested) {
+    if (std::find(registry.names.begin(), registry.names.end(), name) == registry.names.end()) {
+      throw UsageError("--task: unknown task '" + name + "' (valid: " + join(registry.names, ", ") +
+                       ", all)");
+    }
+    if (std::find(tasks.begin(), tasks.end(), name) == tasks.end()) tasks.push_back(name);
+  }
+  return tasks;
+}
+
+std::vector<bench::LearnerSpec> resolve_learners(const BenchOptions& options) {
+  std::vector<bench::LearnerSpec> learners;
+  if (options.learner != "discrete") learners.push_back({bench::LearnerKind::fido});
+  if (options.learner != "fido") learners.push_back({bench::LearnerKind::discrete});
+  if (options.ablate) {
+    for (bench::Ablation a : bench::all_ablations()) {
+      learners.push_back({bench::LearnerKind::fido, a});
+    }
+  }
+  return learners;
+}
+
+// Refuses an output file whose folder does not exist before spending minutes on the runs.
+void check_output_path(std::string_view option, const std::string& file) {
+  if (file.empty()) return;
+  const std::filesystem::path parent = std::filesystem::path(file).parent_path();
+  std::error_code ec;
+  if (!parent.empty() && !std::filesystem::is_directory(parent, ec)) {
+    throw UsageError(std::string(option) + ": folder '" + parent.string() + "' does not exist");
+  }
+}
+
+// Throws std::runtime_error naming the file when it cannot be written.
+void write_file(const std::string& file, const std::string& text) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out << text;
+  out.close();
+  if (!out) throw std::runtime_error("cannot write " + file);
+}
+
+bench::BenchConfig make_config(const BenchOptions& options, const CLI::Option& runs_option,
+                               const TaskRegistry& registry, const Environment& env) {
+  bench::BenchConfig config;
+  config.tasks = resolve_tasks(options.tasks, registry);
+  config.learners = resolve_learners(options);
+  config.runs = parse_count("--runs", options.runs, 1);
+  if (options.quick && runs_option.count() == 0) config.runs = kQuickRuns;
+  config.base_seed = parse_count("--seed", options.seed, 0);
+  config.cap = parse_count("--cap", options.cap, 1);
+  config.jobs = options.jobs.empty() ? std::max<std::size_t>(1, env.hardware_threads)
+                                     : parse_count("--jobs", options.jobs, 1);
+  config.make_task = registry.make_task;
+  check_output_path("--json", options.json_file);
+  check_output_path("--plot", options.plot_file);
+  return config;
+}
+
+int run_bench_command(const bench::BenchConfig& config, const BenchOptions& options,
+                      const Environment& env) {
+  const auto start = std::chrono::steady_clock::now();
+  std::optional<ProgressBar> bar;
+  if (env.err_is_terminal) bar.emplace(env.err);
+  const bench::ProgressCallback progress = [&bar](std::size_t done, std::size_t total) {
+    if (bar) bar->update(done, total);
+  };
+  bench::BenchResult result;
+  try {
+    result = bench::run_bench(config, progress);
+  } catch (...) {
+    if (bar) bar->finish();
+    throw;
+  }
+  if (bar) bar->finish();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  env.out << bench::report_text(result);
+  std::ostringstream timing;
+  timing.precision(1);
+  timing << std::fixed << "\nWall time " << seconds << " s on " << config.jobs << " thread"
+         << (config.jobs == 1 ? "" : "s") << ".\n";
+  env.out << timing.str() << std::flush;
+  if (!options.json_file.empty()) write_file(options.json_file, bench::bench_json(result));
+  if (!options.plot_file.empty()) {
+    write_file(options.plot_file, bench::learning_curves_svg(result));
+  }
+  return kExitOk;
+}
+
+// CLI11's messages are one line already; make sure of it.
+std::string one_line(std::string text) {
+  std::replace(text.begin(), text.end(), '\n', ' ');
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  return text;
+}
+
+}  // namespace
+
+int run(int argc, const char* const* argv, const TaskRegistry& registry, const Environment& env) {
+  CLI::App app{"Fido: a universal robot control system trained by reinforcement.", "fido"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::to_string(kVersionMajor) + "." +
+                                        std::to_string(kVersionMinor) + "." +
+                                        std::to_string(kVersionPatch));
+
+  BenchOptions options;
+  CLI::App* bench_app = app.add_subcommand(
+      "bench", "Run the benchmark of BENCHMARK.md: every task x learner, many seeded runs.");
+  bench_app->add_option("--task", options.tasks,
+                        "Task to run; repeat it or give a comma list. Default: all (" +
+                            join(registry.names, ", ") + ")")
+      ->delimiter(',')
+      ->type_name("NAME");
+  bench_app->add_option("--learner", options.learner, "Which learners to run")
+      ->check(CLI::IsMember({"fido", "discrete", "both"}))
+      ->capture_default_str();
+  CLI::Option* runs_option =
+      bench_app->add_option("--runs", options.runs, "Runs per task and learner")
+          ->type_name("N")
+          ->capture_default_str();
+  bench_app->add_option("--seed", options.seed, "Base seed: run r uses seed + r")
+      ->type_name("S")
+      ->capture_default_str();
+  bench_app->add_option("--cap", options.cap, "Reward iterations before a run counts as unsolved")
+      ->type_name("N")
+      ->capture_default_str();
+  bench_app->add_option("--jobs", options.jobs,
+                        "Worker threads. Default: hardware threads (" +
+                            std::to_string(std::max<std::size_t>(1, env.hardware_threads)) + ")")
+      ->type_name("N");
+  bench_app->add_option("--json", options.json_file, "Write the results as JSON to FILE")
+      ->type_name("FILE");
+  bench_app->add_option("--plot", options.plot_file,
+                        "Write the learning curves as an SVG image to FILE")
+      ->type_name("FILE.svg");
+  bench_app->add_flag("--quick", options.quick,
+                      "Fewer runs (" + std::to_string(kQuickRuns) +
+                          " per task and learner unless --runs is given)");
+  bench_app->add_flag("--ablate", options.ablate,
+                      "Also run Fido with each mechanism switched off, in an ablation table");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {  // --help, --help-all, --version
+    return app.exit(e, env.out, env.err);
+  } catch (const CLI::ParseError& e) {
+    const std::string command = bench_app->parsed() ? "fido bench" : "fido";
+    env.err << command << ": error: " << one_line(e.what()) << " (see " << command
+            << " --help)\n";
+    return kExitUsage;
+  }
+
+  try {
+    const bench::BenchConfig config = make_config(options, *runs_option, registry, env);
+    return run_bench_command(config, options, env);
+  } catch (const UsageError& e) {
+    env.err << "fido bench: error: " << one_line(e.what()) << " (see fido bench --help)\n";
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    env.err << "fido bench: failed: " << one_line(e.what()) << '\n';
+    return kExitFailure;
+  }
+}
+
+}  // namespace fido::cli

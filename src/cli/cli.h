@@ -1,0 +1,45 @@
+// The `fido` program's command line, as a function the tests can call in-process.
+//
+//   fido bench [--task NAME...] [--learner fido|discrete|both] [--runs N] [--seed S] [--cap N]
+//              [--jobs N] [--json FILE] [--plot FILE.svg] [--quick] [--ablate]
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "fido/bench/bench.h"
+
+namespace fido::cli {
+
+// Exit codes.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;  // the command line was fine, running it failed
+inline constexpr int kExitUsage = 2;    // bad command line: one line on the error stream
+
+// `--quick` runs this many runs per task × learner instead of --runs' default. Sized so that
+// `fido bench --quick` (all tasks, both learners, cap 500) ends well within 2 minutes on 2 shared
+// cores: measured with the first version of the tasks, 40 runs took 6.9 s there, so 100 take
+// about 17 s, leaving room for slower learners. Change it here when the tasks' cost changes.
+inline constexpr std::size_t kQuickRuns = 100;
+
+// The tasks the program can run: their names ("all" means every one, in this order) and a
+// factory that is safe to call from several threads at once.
+struct TaskRegistry {
+  std::vector<std::string> names;
+  bench::TaskFactory make_task;
+};
+
+struct Environment {
+  std::ostream& out;         // tables and help
+  std::ostream& err;         // errors and the progress bar
+  bool err_is_terminal = false;  // draw the progress bar on `err`
+  std::size_t hardware_threads = 1;  // --jobs' default
+};
+
+// Runs the program with argv[0..argc) and returns its exit code.
+int run(int argc, const char* const* argv, const TaskRegistry& tasks, const Environment& env);
+
+}  // namespace fido::cli

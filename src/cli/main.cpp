@@ -1,0 +1,18 @@
+// The `fido` program: see cli.h.
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+#include "cli.h"
+#include "fido/sim/task.h"
+
+int main(int argc, char** argv) {
+  const fido::cli::TaskRegistry tasks{
+      fido::sim::task_names(),
+      [](std::string_view name) { return fido::sim::make_task(name); }};
+  const fido::cli::Environment env{std::cout, std::cerr, isatty(fileno(stderr)) != 0,
+                                   std::thread::hardware_concurrency()};
+  return fido::cli::run(argc, argv, tasks, env);
+}

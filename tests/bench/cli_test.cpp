@@ -1,0 +1,160 @@
+// The `fido` command line: in-process through fido::cli::run() with fake tasks, and as a real
+// process (the fake-task build, and the real `fido` when it is built) for exit codes.
+#include "cli.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bench/fake_tasks.h"
+#include "bench/process.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int code = -1;
+  std::string out, err;
+};
+
+Outcome run_cli(std::vector<std::string> args) {
+  args.insert(args.begin(), "fido");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  std::ostringstream out, err;
+  const fido::cli::TaskRegistry tasks{fido::bench::testing::fake_task_names(),
+                                      fido::bench::testing::make_fake_task};
+  const fido::cli::Environment env{out, err, false, 2};
+  Outcome o;
+  o.code = fido::cli::run(static_cast<int>(argv.size()), argv.data(), tasks, env);
+  o.out = out.str();
+  o.err = err.str();
+  return o;
+}
+
+using fido::cli::testing::is_one_line;
+
+fs::path temp_dir() {
+  const fs::path dir = fs::temp_directory_path() /
+                       ("fido_cli_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+                        "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string read_file(const fs::path& file) { return fido::cli::testing::slurp(file); }
+
+TEST(Cli, BadOptionsExitTwoWithOneLineOnStderr) {
+  const std::vector<std::vector<std::string>> bad = {
+      {},                                   // no subcommand
+      {"frobnicate"},                       // unknown subcommand
+      {"bench", "--bogus"},                 // unknown option
+      {"bench", "--runs"},                  // missing value
+      {"bench", "--runs", "0"},             // out of range
+      {"bench", "--runs=-5"},               // negative
+      {"bench", "--runs", "abc"},           // not a number
+      {"bench", "--cap", "0"},
+      {"bench", "--jobs", "0"},
+      {"bench", "--seed", "1.5"},
+      {"bench", "--learner", "genius"},
+      {"bench", "--task", "nosuchtask"},
+      {"bench", "--task", "copy,nosuchtask"},
+      {"bench", "--task", "copy", "--json", "/nonexistent-dir-fido/x.json"},
+  };
+  for (const auto& args : bad) {
+    std::string joined;
+    for (const auto& a : args) joined += a + " ";
+    const Outcome o = run_cli(args);
+    EXPECT_EQ(o.code, fido::cli::kExitUsage) << joined;
+    EXPECT_TRUE(is_one_line(o.err)) << joined << "-> [" << o.err << "]";
+    EXPECT_TRUE(o.out.empty()) << joined;
+  }
+}
+
+TEST(Cli, UnknownTaskMessageListsTheValidOnes) {
+  const Outcome o = run_cli({"bench", "--task", "nosuchtask"});
+  EXPECT_NE(o.err.find("nosuchtask"), std::string::npos);
+  EXPECT_NE(o.err.find("copy, scripted"), std::string::npos);
+}
+
+TEST(Cli, HelpWorksForTheProgramAndTheSubcommand) {
+  const Outcome top = run_cli({"--help"});
+  EXPECT_EQ(top.code, 0);
+  EXPECT_NE(top.out.find("bench"), std::string::npos);
+  const Outcome bench = run_cli({"bench", "--help"});
+  EXPECT_EQ(bench.code, 0);
+  for (const char* option : {"--task", "--learner", "--runs", "--seed", "--cap", "--jobs",
+                             "--json", "--plot", "--quick", "--ablate"}) {
+    EXPECT_NE(bench.out.find(option), std::string::npos) << option;
+  }
+}
+
+TEST(Cli, BenchPrintsTablesAndWritesJsonAndPlot) {
+  const fs::path dir = temp_dir();
+  const Outcome o =
+      run_cli({"bench", "--task", "scripted", "--task", "copy", "--runs", "6", "--cap", "12",
+               "--seed", "5", "--jobs", "2", "--json", (dir / "r.json").string(), "--plot",
+               (dir / "r.svg").string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_TRUE(o.err.empty()) << o.err;  // no progress bar when stderr is not a terminal
+  EXPECT_NE(o.out.find("Table 1: fido"), std::string::npos);
+  EXPECT_NE(o.out.find("Table 1: discrete"), std::string::npos);
+  EXPECT_NE(o.out.find("Table 2"), std::string::npos);
+  const auto doc = nlohmann::json::parse(read_file(dir / "r.json"));
+  EXPECT_EQ(doc.at("runs"), 6);
+  EXPECT_EQ(doc.at("cap"), 12);
+  EXPECT_EQ(doc.at("base_seed"), 5);
+  ASSERT_EQ(doc.at("results").size(), 4u);
+  EXPECT_EQ(doc.at("results")[0].at("task"), "scripted");
+  const std::string svg = read_file(dir / "r.svg");
+  EXPECT_NE(svg.find("</svg>"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(Cli, QuickUsesFewerRunsUnlessRunsIsGiven) {
+  const fs::path dir = temp_dir();
+  const std::string json = (dir / "q.json").string();
+  ASSERT_EQ(run_cli({"bench", "--task", "scripted", "--learner", "fido", "--cap", "3", "--quick",
+                     "--json", json})
+                .code,
+            0);
+  EXPECT_EQ(nlohmann::json::parse(read_file(json)).at("runs"), fido::cli::kQuickRuns);
+  ASSERT_EQ(run_cli({"bench", "--task", "scripted", "--learner", "fido", "--cap", "3", "--quick",
+                     "--runs", "3", "--json", json})
+                .code,
+            0);
+  EXPECT_EQ(nlohmann::json::parse(read_file(json)).at("runs"), 3);
+  fs::remove_all(dir);
+}
+
+TEST(Cli, AblateAddsOneFidoRunSetPerAblation) {
+  const fs::path dir = temp_dir();
+  const std::string json = (dir / "a.json").string();
+  const Outcome o = run_cli({"bench", "--task", "all", "--learner", "fido", "--runs", "2",
+                             "--cap", "3", "--ablate", "--json", json});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(o.out.find("Ablations"), std::string::npos);
+  const auto doc = nlohmann::json::parse(read_file(json));
+  EXPECT_EQ(doc.at("results").size(), 2u * 6u);  // 2 tasks × (fido + 5 ablations)
+  fs::remove_all(dir);
+}
+
+#if defined(__unix__) || defined(__APPLE__)
+TEST(CliProcess, FakeTaskBuildExitsTwoOnBadOptions) {
+  fido::cli::testing::expect_process_exit_codes(FIDO_CLI_FAKE_PATH);
+  const auto ok =
+      fido::cli::testing::run_process(FIDO_CLI_FAKE_PATH, "bench --task scripted --runs 2 --cap 3");
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  EXPECT_NE(ok.out.find("Table 2"), std::string::npos);
+}
+#endif
+
+}  // namespace

@@ -1,0 +1,150 @@
+// The JSON document (BENCHMARK.md "Output"), the tables' bounds for undefined medians, and the
+// SVG plot.
+#include "fido/bench/report.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "fido/bench/latency_stats.h"
+
+namespace {
+
+using namespace fido::bench;
+using Runs = std::vector<std::optional<std::size_t>>;
+constexpr auto kUnsolved = std::nullopt;
+
+// A hand-made result: flash, where both learners have a median, and drive, where the discrete
+// learner's is undefined; plus one ablation.
+BenchResult sample_result() {
+  LatencyStats action, train;
+  for (int i = 1; i <= 100; ++i) {
+    action.add(1.0 + i * 0.01);
+    train.add(300.0 + i);
+  }
+  BenchResult r;
+  r.base_seed = 1;
+  r.runs = 4;
+  r.cap = 500;
+  r.tasks = {"flash", "drive"};
+  r.learners = {{LearnerKind::fido}, {LearnerKind::discrete}, {LearnerKind::fido, Ablation::replay}};
+  const LearnerSpec fido{LearnerKind::fido}, discrete{LearnerKind::discrete},
+      no_replay{LearnerKind::fido, Ablation::replay};
+  r.results.push_back(summarize("flash", fido, Runs{3, 5, 4, 9}, 500, action, train));
+  r.results.push_back(summarize("flash", discrete, Runs{16, 20, 12, 30}, 500, action, train));
+  r.results.push_back(summarize("flash", no_replay, Runs{6, 8, 7, kUnsolved}, 500, action, train));
+  r.results.push_back(summarize("drive", fido, Runs{5, 5, 6, kUnsolved}, 500, action, train));
+  r.results.push_back(
+      summarize("drive", discrete, Runs{40, kUnsolved, kUnsolved, kUnsolved}, 500, action, train));
+  r.results.push_back(
+      summarize("drive", no_replay, Runs{kUnsolved, kUnsolved, kUnsolved, kUnsolved}, 500, action,
+                train));
+  return r;
+}
+
+TEST(Format, UndefinedMedianIsShownAsAboveTheCap) {
+  EXPECT_EQ(format_median(12, 500), "12");
+  EXPECT_EQ(format_median(std::nullopt, 500), "> 500");
+}
+
+TEST(Format, RatioIsABoundWhenAMedianIsUndefined) {
+  EXPECT_EQ(format_ratio(3, 16, 500), "5.3");
+  EXPECT_EQ(format_ratio(5, std::nullopt, 500), "> 100.0");
+  EXPECT_EQ(format_ratio(std::nullopt, 50, 500), "< 0.1");
+  EXPECT_EQ(format_ratio(std::nullopt, std::nullopt, 500), "n/a");
+}
+
+TEST(Tables, ComparisonShowsBoundsNotNumbersForUndefinedMedians) {
+  const std::string table = comparison_table(sample_result());
+  EXPECT_NE(table.find("Table 2"), std::string::npos);
+  EXPECT_NE(table.find("flash"), std::string::npos);
+  EXPECT_NE(table.find("> 500"), std::string::npos);    // drive's discrete median
+  EXPECT_NE(table.find("> 100.0"), std::string::npos);  // drive's ratio: 500 / 5
+  EXPECT_NE(table.find("4.0"), std::string::npos);      // flash: 16 / 4
+}
+
+TEST(Tables, LearnerTableHasTheTable1Columns) {
+  const std::string table = learner_table(sample_result(), "fido");
+  EXPECT_NE(table.find("Learning iterations (median)"), std::string::npos);
+  EXPECT_NE(table.find("Action selection"), std::string::npos);
+  EXPECT_NE(table.find("Training time per iteration"), std::string::npos);
+  EXPECT_NE(table.find("µs"), std::string::npos);
+  EXPECT_EQ(learner_table(sample_result(), "nobody"), "");
+}
+
+TEST(Tables, ReportHasEveryTableAndTheDiscreteSettings) {
+  const std::string text = report_text(sample_result());
+  EXPECT_NE(text.find("Table 1: fido"), std::string::npos);
+  EXPECT_NE(text.find("Table 1: discrete"), std::string::npos);
+  EXPECT_NE(text.find("Table 2"), std::string::npos);
+  EXPECT_NE(text.find("Ablations"), std::string::npos);
+  EXPECT_NE(text.find("fido-no-replay"), std::string::npos);
+  EXPECT_NE(text.find("discrete: 5 levels"), std::string::npos);
+}
+
+TEST(Json, HasEveryFieldOfTheSchemaWithNullsWhenUndefined) {
+  const auto doc = nlohmann::json::parse(bench_json(sample_result()));
+  EXPECT_EQ(doc.at("base_seed"), 1);
+  EXPECT_EQ(doc.at("runs"), 4);
+  EXPECT_EQ(doc.at("cap"), 500);
+  const auto& results = doc.at("results");
+  ASSERT_EQ(results.size(), 6u);
+  for (const auto& r : results) {
+    for (const char* field : {"task", "learner", "runs", "solved", "median_iterations",
+                              "p90_iterations", "mean_action_us", "p99_action_us",
+                              "mean_train_us", "p99_train_us"}) {
+      EXPECT_TRUE(r.contains(field)) << field;
+    }
+    EXPECT_TRUE(r.at("task").is_string());
+    EXPECT_TRUE(r.at("mean_action_us").is_number());
+    EXPECT_TRUE(r.at("p99_train_us").is_number());
+  }
+  const auto& flash_fido = results[0];
+  EXPECT_EQ(flash_fido.at("task"), "flash");
+  EXPECT_EQ(flash_fido.at("learner"), "fido");
+  EXPECT_EQ(flash_fido.at("solved"), 4);
+  EXPECT_EQ(flash_fido.at("median_iterations"), 4);  // nearest rank: 2nd of {3, 4, 5, 9}
+  EXPECT_EQ(flash_fido.at("p90_iterations"), 9);
+  EXPECT_TRUE(flash_fido.at("ablation").is_null());
+  EXPECT_NEAR(flash_fido.at("mean_train_us").get<double>(), 350.5, 1e-9);
+
+  const auto& drive_discrete = results[4];
+  EXPECT_EQ(drive_discrete.at("learner"), "discrete");
+  EXPECT_EQ(drive_discrete.at("solved"), 1);
+  EXPECT_TRUE(drive_discrete.at("median_iterations").is_null());
+  EXPECT_TRUE(drive_discrete.at("p90_iterations").is_null());
+  const auto& drive_fido = results[3];
+  EXPECT_EQ(drive_fido.at("median_iterations"), 5);
+  EXPECT_TRUE(drive_fido.at("p90_iterations").is_null());
+  EXPECT_EQ(results[2].at("learner"), "fido-no-replay");
+  EXPECT_EQ(results[2].at("ablation"), "replay");
+  EXPECT_TRUE(doc.at("discrete_settings").is_object());
+  EXPECT_EQ(doc.at("discrete_settings").at("levels_per_dimension"), 5);
+}
+
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+TEST(Svg, HasAxesALinePerPairAndALegend) {
+  const std::string svg = learning_curves_svg(sample_result());
+  ASSERT_FALSE(svg.empty());
+  EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
+  EXPECT_EQ(count(svg, "<svg "), 1u);
+  EXPECT_EQ(count(svg, "</svg>"), 1u);
+  EXPECT_EQ(count(svg, "<polyline"), 6u);
+  EXPECT_NE(svg.find("reward iteration"), std::string::npos);
+  EXPECT_NE(svg.find("runs solved"), std::string::npos);
+  EXPECT_NE(svg.find("drive / discrete"), std::string::npos);
+  EXPECT_NE(svg.find("100%"), std::string::npos);
+  // Every element opened is closed: text elements pair up, the rest self-close.
+  EXPECT_EQ(count(svg, "<text"), count(svg, "</text>"));
+  EXPECT_EQ(count(svg, "<"), 2 * count(svg, "</text>") + count(svg, "/>") + 2 /* xml, svg */ +
+                                 1 /* </svg> */);
+  EXPECT_EQ(svg.find("nan"), std::string::npos);
+}
+
+}  // namespace
