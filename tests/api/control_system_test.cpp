@@ -19,13 +19,13 @@
 #include "fido/rng.h"
 
 #if defined(__unix__) || defined(__APPLE__)
+#include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
-#include <thread>
 #define FIDO_TEST_CAN_FORK 1
 #endif
 
@@ -310,6 +310,27 @@ TEST_F(ControlSystemBadCall, NonFiniteRewardOrNewState) {
   EXPECT_EQ(cs_.stats().rewards, 31u);
 }
 
+TEST_F(ControlSystemBadCall, RewardBeyondTheLimit) {
+  cs_.choose_action({0.4, 0.4});
+  const double over = std::nextafter(fido::kMaxRewardMagnitude, kInf);
+  expect_rejected([&] { cs_.reward(over, {0.0, 0.0}); }, "reward just above the limit");
+  expect_rejected([&] { cs_.reward(-over, {0.0, 0.0}); }, "reward just below -limit");
+  expect_rejected([&] { cs_.reward(1e300, {0.0, 0.0}); }, "reward 1e300");
+  EXPECT_NO_THROW(cs_.reward(-fido::kMaxRewardMagnitude, {0.0, 0.0}));
+}
+
+// Rewards at the limit are legal, and must not overflow the model into NaN or infinity (which
+// would also make to_bytes() write a model that from_bytes() refuses).
+TEST(ControlSystemRewardLimit, RewardsAtTheLimitKeepTheModelFiniteAndLoadable) {
+  fido::ControlSystem l(small_config());
+  for (int i = 0; i < 40; ++i) {
+    l.choose_action({0.1 * (i % 7), 0.2});
+    l.reward(i % 2 == 0 ? fido::kMaxRewardMagnitude : -fido::kMaxRewardMagnitude, {0.2, 0.1});
+  }
+  EXPECT_TRUE(std::isfinite(l.stats().uncertainty)) << l.stats().uncertainty;
+  EXPECT_NO_THROW(fido::ControlSystem::from_bytes(l.to_bytes()));
+}
+
 TEST_F(ControlSystemBadCall, RewardWithoutPendingAction) {
   // After the fixture's last reward nothing is pending.
   expect_rejected(
@@ -560,26 +581,31 @@ std::string run_isolated(F body, int timeout_s) {
     ::_exit(problem.empty() ? 0 : 1);
   }
   ::close(out[1]);
-  int status = 0;
+  // The pipe reaches end-of-file when the child exits, however it exits.
+  std::string problem;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(timeout_s);
-  while (::waitpid(pid, &status, WNOHANG) == 0) {
-    if (std::chrono::steady_clock::now() > deadline) {
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    pollfd p{out[0], POLLIN, 0};
+    if (left.count() <= 0 || ::poll(&p, 1, static_cast<int>(left.count())) == 0) {
       ::kill(pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
+      ::waitpid(pid, nullptr, 0);
       ::close(out[0]);
       return "did not finish within " + std::to_string(timeout_s) + " s (hang)";
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  std::string problem;
-  char buffer[512];
-  for (ssize_t n; (n = ::read(out[0], buffer, sizeof buffer)) > 0;) {
+    char buffer[512];
+    const ssize_t n = ::read(out[0], buffer, sizeof buffer);
+    if (n <= 0) break;
     problem.append(buffer, static_cast<std::size_t>(n));
   }
   ::close(out[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
   if (WIFSIGNALED(status)) return "crashed with signal " + std::to_string(WTERMSIG(status));
-  if (WEXITSTATUS(status) != 0 && problem.empty())
+  if (WEXITSTATUS(status) != 0 && problem.empty()) {
     return "exited with " + std::to_string(WEXITSTATUS(status));
+  }
   return problem;
 }
 

@@ -260,6 +260,27 @@ TEST_F(DiscreteQLearnerBadCall, NonFiniteRewardOrNewState) {
   EXPECT_EQ(q_.to_bytes(), twin.to_bytes());
 }
 
+TEST_F(DiscreteQLearnerBadCall, RewardBeyondTheLimit) {
+  q_.choose_action({0.4, 0.4});
+  const double over = std::nextafter(fido::kMaxRewardMagnitude, kInf);
+  expect_rejected([&] { q_.reward(over, {0.0, 0.0}); }, "reward just above the limit");
+  expect_rejected([&] { q_.reward(-over, {0.0, 0.0}); }, "reward just below -limit");
+  expect_rejected([&] { q_.reward(1e300, {0.0, 0.0}); }, "reward 1e300");
+  EXPECT_NO_THROW(q_.reward(-fido::kMaxRewardMagnitude, {0.0, 0.0}));
+}
+
+// Rewards at the limit are legal, and must not overflow the model into NaN or infinity (which
+// would also make to_bytes() write a model that from_bytes() refuses).
+TEST(DiscreteQLearnerRewardLimit, RewardsAtTheLimitKeepTheModelFiniteAndLoadable) {
+  fido::DiscreteQLearner l(small_config());
+  for (int i = 0; i < 40; ++i) {
+    l.choose_action({0.1 * (i % 7), 0.2});
+    l.reward(i % 2 == 0 ? fido::kMaxRewardMagnitude : -fido::kMaxRewardMagnitude, {0.2, 0.1});
+  }
+  EXPECT_TRUE(std::isfinite(l.stats().uncertainty)) << l.stats().uncertainty;
+  EXPECT_NO_THROW(fido::DiscreteQLearner::from_bytes(l.to_bytes()));
+}
+
 TEST_F(DiscreteQLearnerBadCall, RewardWithoutPendingAction) {
   expect_rejected(
       [&] {

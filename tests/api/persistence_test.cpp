@@ -23,6 +23,16 @@
 #include "fido/learner.h"
 #include "fido/rng.h"
 
+#if defined(__unix__) || defined(__APPLE__)
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#define FIDO_TEST_CAN_FORK 1
+#endif
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -208,6 +218,59 @@ bool names_a_problem(const std::string& message) {
   return false;
 }
 
+#if defined(FIDO_TEST_CAN_FORK)
+// Runs `body` in a child process, so that a hang or a crash fails this test instead of taking the
+// whole run with it. `body` returns "" on success or what went wrong. Returns the same, or how
+// the child died.
+template <class F>
+std::string run_isolated(F body, int timeout_s) {
+  std::fflush(nullptr);
+  int out[2];
+  if (::pipe(out) != 0) return "pipe() failed";
+  const pid_t pid = ::fork();
+  if (pid < 0) return "fork() failed";
+  if (pid == 0) {
+    ::close(out[0]);
+    std::string problem;
+    try {
+      problem = body();
+    } catch (const std::exception& e) {
+      problem = std::string("threw ") + e.what();
+    }
+    if (::write(out[1], problem.data(), problem.size()) < 0) problem = "?";
+    ::_exit(problem.empty() ? 0 : 1);
+  }
+  ::close(out[1]);
+  // The pipe reaches end-of-file when the child exits, however it exits.
+  std::string problem;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(timeout_s);
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    pollfd p{out[0], POLLIN, 0};
+    if (left.count() <= 0 || ::poll(&p, 1, static_cast<int>(left.count())) == 0) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, nullptr, 0);
+      ::close(out[0]);
+      return "did not finish within " + std::to_string(timeout_s) + " s (hang)";
+    }
+    char buffer[512];
+    const ssize_t n = ::read(out[0], buffer, sizeof buffer);
+    if (n <= 0) break;
+    problem.append(buffer, static_cast<std::size_t>(n));
+  }
+  ::close(out[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  if (WIFSIGNALED(status)) return "crashed with signal " + std::to_string(WTERMSIG(status));
+  if (WEXITSTATUS(status) != 0 && problem.empty()) {
+    return "exited with " + std::to_string(WEXITSTATUS(status));
+  }
+  return problem;
+}
+
+#endif
+
 // ------------------------------------------------------------------------------------------------
 // The two learners, for the typed tests
 
@@ -379,7 +442,7 @@ TYPED_TEST(Persistence, TruncatedBytesAreRejected) {
     const std::span<const std::uint8_t> prefix(bytes.data(), cut);
     const std::string m =
         model_error_of([&] { TypeParam::from_bytes(prefix); }, "cut at " + std::to_string(cut));
-    EXPECT_TRUE(contains(m, "<memory>")) << "cut at " << cut << ": " << m;
+    EXPECT_TRUE(m.starts_with("<memory>")) << "cut at " << cut << ": " << m;
     EXPECT_TRUE(contains(m, "truncated")) << "cut at " << cut << ": " << m;
   }
 }
@@ -393,7 +456,7 @@ TYPED_TEST(Persistence, TruncatedFileIsRejected) {
     const std::string m =
         model_error_of([&] { TypeParam::load(file); }, "file cut at " + std::to_string(cut));
     EXPECT_TRUE(contains(m, "cut.fido")) << m;
-    EXPECT_TRUE(contains(m, file.string())) << m;
+    EXPECT_TRUE(m.starts_with(file.string())) << m;
     EXPECT_TRUE(contains(m, "truncated")) << "cut at " << cut << ": " << m;
   }
 }
@@ -402,7 +465,7 @@ TYPED_TEST(Persistence, TrailingGarbageIsRejected) {
   Bytes bytes = trained<TypeParam>().to_bytes();
   bytes.push_back(0);
   const std::string m = model_error_of([&] { TypeParam::from_bytes(bytes); }, "one extra byte");
-  EXPECT_TRUE(contains(m, "<memory>")) << m;
+  EXPECT_TRUE(m.starts_with("<memory>")) << m;
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -442,7 +505,7 @@ TYPED_TEST(Persistence, FlippedByteInAFileIsRejectedNamingTheFile) {
     write_file(file, bad);
     const std::string m =
         model_error_of([&] { TypeParam::load(file); }, "flipped byte " + std::to_string(i));
-    EXPECT_TRUE(contains(m, file.string())) << m;
+    EXPECT_TRUE(m.starts_with(file.string())) << m;
     EXPECT_TRUE(names_a_problem(m)) << m;
   }
   // A payload byte flipped is caught by the checksum in particular.
@@ -464,14 +527,15 @@ TYPED_TEST(Persistence, OurChecksumAgreesWithTheTrailer) {
   EXPECT_NO_THROW(TypeParam::from_bytes(same));
 }
 
-// Flips each payload byte and then repairs the checksum, as a buggy writer or a malicious file
-// would: the reader must reject it with ModelError or load a learner that works, never crash or
-// throw anything else.
+// Flips payload bytes and then repairs the checksum, as a buggy writer or a malicious file would:
+// the reader must reject it with ModelError or load a learner that works, never crash or throw
+// anything else. Every byte of the first KiB (config, RNG, network), then every 7th: coprime to
+// the 8-byte fields, so every byte position within them is hit.
 TYPED_TEST(Persistence, PayloadEditsWithAValidChecksumNeverCrash) {
   Bytes bytes = trained<TypeParam>().to_bytes();
   const std::vector<double> probe = {0.3, -0.6};
   std::size_t loaded = 0, rejected = 0;
-  for (std::size_t i = 24; i + 4 < bytes.size(); ++i) {
+  for (std::size_t i = 24; i + 4 < bytes.size(); i += i < 24 + 1024 ? 1 : 7) {
     const std::uint8_t original = bytes[i];
     bytes[i] ^= 0xFF;
     fix_checksum(bytes);
@@ -493,6 +557,42 @@ TYPED_TEST(Persistence, PayloadEditsWithAValidChecksumNeverCrash) {
   EXPECT_GT(loaded, 0u);  // most of a model is weights and replay data: any value is a value
 }
 
+#if defined(FIDO_TEST_CAN_FORK)
+// The same edits in the config at the front of the payload, and then the loaded learner is used.
+// A config whose checksum is valid but that asks for absurd work per call (say 2^56 network steps,
+// candidates or replays) must be rejected at load: what loads must answer promptly and without
+// throwing (a few milliseconds here; the limit is 1 s). Each use runs in a child process, so that a
+// hang fails the test instead of the run.
+TYPED_TEST(Persistence, ConfigEditsWithAValidChecksumLoadAUsableLearnerOrNone) {
+  Bytes bytes = trained<TypeParam>().to_bytes();
+  const std::size_t end = std::min<std::size_t>(24 + 512, bytes.size() - 4);  // covers the config
+  int problems = 0;
+  for (std::size_t i = 24; i < end && problems < 3; ++i) {
+    const std::uint8_t original = bytes[i];
+    bytes[i] ^= 0xFF;
+    fix_checksum(bytes);
+    try {
+      TypeParam l = TypeParam::from_bytes(bytes);
+      const std::string problem = run_isolated(
+          [&l]() -> std::string {
+            l.choose_action({0.1, 0.2});
+            (void)l.best_action({0.1, 0.2});
+            l.reward(0.5, {0.2, 0.1});
+            return "";
+          },
+          1);
+      if (!problem.empty()) {
+        ++problems;
+        ADD_FAILURE() << "payload byte " << i - 24 << " (file byte " << i
+                      << ") flipped: the model loads, then using it " << problem;
+      }
+    } catch (const fido::ModelError&) {
+    }
+    bytes[i] = original;
+  }
+}
+#endif
+
 // ------------------------------------------------------------------------------------------------
 // Newer version, other kind, missing file, directory
 
@@ -502,7 +602,7 @@ TYPED_TEST(Persistence, NewerVersionIsRejected) {
     const Bytes newer = with_version(good, v);
     const std::string m =
         model_error_of([&] { TypeParam::from_bytes(newer); }, "version " + std::to_string(v));
-    EXPECT_TRUE(contains(m, "<memory>")) << m;
+    EXPECT_TRUE(m.starts_with("<memory>")) << m;
     EXPECT_TRUE(contains(m, "newer")) << m;
     EXPECT_TRUE(contains(m, std::to_string(v))) << "the message gives the version: " << m;
   }
@@ -510,7 +610,7 @@ TYPED_TEST(Persistence, NewerVersionIsRejected) {
   const fs::path file = dir / "from_the_future.fido";
   write_file(file, with_version(good, 2));
   const std::string m = model_error_of([&] { TypeParam::load(file); }, "newer file");
-  EXPECT_TRUE(contains(m, file.string())) << m;
+  EXPECT_TRUE(m.starts_with(file.string())) << m;
   EXPECT_TRUE(contains(m, "newer")) << m;
 }
 
@@ -524,7 +624,7 @@ TYPED_TEST(Persistence, TheOtherLearnersModelIsRejected) {
   using Other = typename Kind<TypeParam>::Other;
   const Bytes foreign = trained<Other>().to_bytes();
   const std::string m = model_error_of([&] { TypeParam::from_bytes(foreign); }, "other kind");
-  EXPECT_TRUE(contains(m, "<memory>")) << m;
+  EXPECT_TRUE(m.starts_with("<memory>")) << m;
   EXPECT_TRUE(contains(m, Kind<TypeParam>::kOtherName))
       << "the message says what the data holds: " << m;
 
@@ -532,7 +632,7 @@ TYPED_TEST(Persistence, TheOtherLearnersModelIsRejected) {
   const fs::path file = dir / "other.fido";
   trained<Other>().save(file);
   const std::string f = model_error_of([&] { TypeParam::load(file); }, "other kind file");
-  EXPECT_TRUE(contains(f, file.string())) << f;
+  EXPECT_TRUE(f.starts_with(file.string())) << f;
   EXPECT_TRUE(contains(f, Kind<TypeParam>::kOtherName)) << f;
 }
 
@@ -543,7 +643,7 @@ TYPED_TEST(Persistence, NotAModelIsRejected) {
   for (int i = 0; i < 5; ++i) text += text;
   write_file(file, Bytes(text.begin(), text.end()));
   const std::string m = model_error_of([&] { TypeParam::load(file); }, "text file");
-  EXPECT_TRUE(contains(m, file.string())) << m;
+  EXPECT_TRUE(m.starts_with(file.string())) << m;
   EXPECT_TRUE(contains(m, "magic") || contains(m, "not a Fido model")) << m;
 }
 
@@ -551,7 +651,8 @@ TYPED_TEST(Persistence, MissingFileIsRejected) {
   TempDir dir;
   const fs::path file = dir / "no_such_model.fido";
   const std::string m = model_error_of([&] { TypeParam::load(file); }, "missing file");
-  EXPECT_TRUE(contains(m, file.string())) << m;
+  EXPECT_TRUE(m.starts_with(file.string())) << m;
+  EXPECT_TRUE(contains(m, "open") || contains(m, "No such file")) << "says what failed: " << m;
 }
 
 TYPED_TEST(Persistence, DirectoryIsRejected) {
@@ -559,9 +660,10 @@ TYPED_TEST(Persistence, DirectoryIsRejected) {
   const fs::path sub = dir / "a_folder.fido";
   fs::create_directory(sub);
   const std::string m = model_error_of([&] { TypeParam::load(sub); }, "directory");
-  EXPECT_TRUE(contains(m, sub.string())) << m;
+  EXPECT_TRUE(m.starts_with(sub.string())) << m;
+  EXPECT_GT(m.size(), sub.string().size() + 2) << "says what failed: " << m;
   const std::string top = model_error_of([&] { TypeParam::load(dir.path()); }, "temp directory");
-  EXPECT_TRUE(contains(top, dir.path().string())) << top;
+  EXPECT_TRUE(top.starts_with(dir.path().string())) << top;
 }
 
 // ------------------------------------------------------------------------------------------------
