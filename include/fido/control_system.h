@@ -53,7 +53,8 @@ struct ControlSystemConfig {
   double learning_rate = 1.0;     // α in Eq. 3, in (0, 1]; the wire step and trainer smooth instead
   double discount = 0.2;          // γ in Eq. 3, in [0, 1)
   std::size_t wire_steps = 8;     // gradient-descent steps on Eq. 6 per update
-  double wire_step_size = 0.5;    // their step size (normalised action units)
+  double wire_step_size = 0.5;    // their step size for the wires' q-values
+  double wire_action_step_size = 0.5;  // and for the wires' actions (normalised action units)
   std::size_t network_steps = 2;  // trainer steps fitting the network to the new wires
 
   // --- Exploration (§3.2, §3.3, Eq. 7) --------------------------------------------------------

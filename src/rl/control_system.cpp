@@ -27,6 +27,7 @@ rl::QUpdateConfig update_config(const ControlSystemConfig& c) {
   u.discount = static_cast<Scalar>(c.discount);
   u.wire_steps = c.wire_steps;
   u.wire_step_size = static_cast<Scalar>(c.wire_step_size);
+  u.wire_action_step_size = static_cast<Scalar>(c.wire_action_step_size);
   u.network_steps = c.network_steps;
   return u;
 }

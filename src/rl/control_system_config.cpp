@@ -83,6 +83,8 @@ void ControlSystemConfig::validate() const {
           "must be > 0");
   require(learning_rate > 0 && learning_rate <= 1, "learning_rate", learning_rate, "must be in (0, 1]");
   require(discount >= 0 && discount < 1, "discount", discount, "must be in [0, 1)");
+  require(std::isfinite(wire_action_step_size) && wire_action_step_size > 0, "wire_action_step_size",
+          wire_action_step_size, "must be > 0");
   require(std::isfinite(wire_step_size) && wire_step_size > 0, "wire_step_size", wire_step_size,
           "must be > 0");
   require(network_steps >= 1, "network_steps", static_cast<double>(network_steps), "must be >= 1");

@@ -32,6 +32,7 @@ void write_config(ByteWriter& w, const ControlSystemConfig& c) {
   for (double v : {c.smoothing, c.interpolation_k, c.learning_rate, c.discount}) w.f64(v);
   w.size(c.wire_steps);
   w.f64(c.wire_step_size);
+  w.f64(c.wire_action_step_size);
   w.size(c.network_steps);
   w.boolean(c.adaptive_temperature);
   for (double v : {c.temperature_scale, c.temperature_floor, c.temperature_ceiling, c.fixed_temperature}) {
@@ -72,6 +73,7 @@ ControlSystemConfig read_config(ByteReader& r) {
   c.discount = r.f64();
   c.wire_steps = r.size();
   c.wire_step_size = r.f64();
+  c.wire_action_step_size = r.f64();
   c.network_steps = r.size();
   c.adaptive_temperature = r.boolean();
   c.temperature_scale = r.f64();

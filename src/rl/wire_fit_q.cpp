@@ -87,7 +87,8 @@ void WireFitQ::descend_wires(const Eigen::Ref<const Vector>& action, Scalar targ
     const Scalar error = target - q;
     if (std::abs(error) < Scalar(1e-9)) break;
     // w ← w - η ∂(target - Q)²/∂w = w + 2η (target - Q) ∂Q/∂w
-    wire_gradient_ *= Scalar(2) * update_.wire_step_size * error;
+    wire_gradient_.topRows(dims) *= Scalar(2) * update_.wire_action_step_size * error;
+    wire_gradient_.row(dims) *= Scalar(2) * update_.wire_step_size * error;
     for (Eigen::Index i = 0; i < w.cols(); ++i) {
       auto move = wire_gradient_.col(i).head(dims);
       const Scalar norm = move.norm();

@@ -441,6 +441,7 @@ TEST(ControlSystemConfigValidation, RejectsBadFieldsAndNamesThem) {
       {"smoothing", [](fido::ControlSystemConfig& c) { c.smoothing = -1.0; }},
       {"interpolation_k", [](fido::ControlSystemConfig& c) { c.interpolation_k = 0.0; }},
       {"wire_step_size", [](fido::ControlSystemConfig& c) { c.wire_step_size = kNaN; }},
+      {"wire_action_step_size", [](fido::ControlSystemConfig& c) { c.wire_action_step_size = 0.0; }},
       {"network_steps", [](fido::ControlSystemConfig& c) { c.network_steps = 0; }},
       {"local_spread", [](fido::ControlSystemConfig& c) { c.local_spread = -0.5; }},
       {"spsa_sample", [](fido::ControlSystemConfig& c) { c.spsa_sample = 1; }},
