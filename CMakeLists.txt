@@ -9,6 +9,8 @@ endif()
 option(FIDO_BUILD_TESTS "Build the unit tests" ${PROJECT_IS_TOP_LEVEL})
 option(FIDO_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(FIDO_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
+option(FIDO_BUILD_TOOLS "Build fido::bench and the fido program (needs CLI11 and nlohmann-json)"
+       ${PROJECT_IS_TOP_LEVEL})
 option(FIDO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FIDO_WERROR "Treat warnings as errors" OFF)
 set(FIDO_SCALAR "double" CACHE STRING "Internal scalar type of the learning library: double or float")
@@ -102,25 +104,27 @@ install(FILES ${PROJECT_BINARY_DIR}/fidoConfig.cmake ${PROJECT_BINARY_DIR}/fidoC
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fido)
 
 # --- The benchmark runner and the `fido` program (BENCHMARK.md) -------------------------------------
-find_package(nlohmann_json 3 REQUIRED)
-find_package(CLI11 CONFIG REQUIRED)
-add_library(fido_bench
-  src/bench/bench.cpp
-  src/bench/latency_stats.cpp
-  src/bench/learners.cpp
-  src/bench/report.cpp
-  src/bench/run.cpp
-  src/bench/statistics.cpp
-)
-add_library(fido::bench ALIAS fido_bench)
-set_target_properties(fido_bench PROPERTIES CXX_EXTENSIONS OFF)
-# fido_bench needs only the Task interface (include/fido/sim/task.h); the tasks come in through a
-# factory, so only the program (src/cli) links fido::sim.
-find_package(Threads REQUIRED)
-target_link_libraries(fido_bench PUBLIC fido::fido PRIVATE nlohmann_json::nlohmann_json
-                      Threads::Threads)
-fido_set_warnings(fido_bench)
-add_subdirectory(src/cli)
+if(FIDO_BUILD_TOOLS)
+  find_package(nlohmann_json 3 REQUIRED)
+  find_package(CLI11 CONFIG REQUIRED)
+  add_library(fido_bench
+    src/bench/bench.cpp
+    src/bench/latency_stats.cpp
+    src/bench/learners.cpp
+    src/bench/report.cpp
+    src/bench/run.cpp
+    src/bench/statistics.cpp
+  )
+  add_library(fido::bench ALIAS fido_bench)
+  set_target_properties(fido_bench PROPERTIES CXX_EXTENSIONS OFF)
+  # fido_bench needs only the Task interface (include/fido/sim/task.h); the tasks come in through a
+  # factory, so only the program (src/cli) links fido::sim.
+  find_package(Threads REQUIRED)
+  target_link_libraries(fido_bench PUBLIC fido::fido PRIVATE nlohmann_json::nlohmann_json
+                        Threads::Threads)
+  fido_set_warnings(fido_bench)
+  add_subdirectory(src/cli)
+endif()
 
 if(FIDO_BUILD_EXAMPLES)
   add_subdirectory(examples)

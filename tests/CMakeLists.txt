@@ -17,7 +17,11 @@ function(fido_test name)
 endfunction()
 
 # Each folder lists its own tests.
-foreach(dir nn persist rl sim api install bench)
+set(fido_test_dirs nn persist rl sim api install)
+if(TARGET fido_bench)
+  list(APPEND fido_test_dirs bench)
+endif()
+foreach(dir ${fido_test_dirs})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -21,7 +21,7 @@ consumer_build="$work/consumer-build"
 
 echo "== configure fido ($src)"
 cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=Release \
-  -DFIDO_BUILD_TESTS=OFF -DFIDO_BUILD_BENCHMARKS=OFF -DFIDO_BUILD_EXAMPLES=OFF \
+  -DFIDO_BUILD_TESTS=OFF -DFIDO_BUILD_BENCHMARKS=OFF -DFIDO_BUILD_EXAMPLES=OFF -DFIDO_BUILD_TOOLS=OFF \
   -DCMAKE_INSTALL_PREFIX="$prefix"
 echo "== build fido"
 cmake --build "$build" --config Release --parallel "$jobs"
