@@ -41,65 +41,52 @@ void Trainer::ensure_state(const Parameters& params) {
 void Trainer::step(Parameters& params, const Parameters& gradient, Parameters* applied) {
   FIDO_ASSERT(params.same_shape(gradient));
   ensure_state(params);
-  if (applied != nullptr && !applied->same_shape(params)) applied->zeros_like(params);
+  // The step is written into `applied` when given, else into reused scratch: no allocation.
+  Parameters& delta = applied != nullptr ? *applied : scratch_;
+  if (!delta.same_shape(params)) delta.zeros_like(params);
   ++steps_;
   const auto lr = static_cast<Scalar>(config_.learning_rate);
   const auto eps = static_cast<Scalar>(config_.epsilon);
+  const auto t = static_cast<double>(steps_);
+  const auto adam_c1 = static_cast<Scalar>(1.0 - std::pow(config_.beta1, t));
+  const auto adam_c2 = static_cast<Scalar>(1.0 - std::pow(config_.beta2, t));
 
   // One elementwise rule for weights and biases alike: `p` parameters, `g` gradient, `a`/`b` the
-  // two state arrays, `out` the applied change.
-  auto update = [&](auto p, auto g, auto a, auto b, auto* out) {
+  // two state arrays, `d` receives the change made to `p`.
+  auto update = [&](auto p, auto g, auto a, auto b, auto d) {
     switch (config_.kind) {
       case TrainerKind::sgd: {
         const auto mu = static_cast<Scalar>(config_.momentum);
         a = mu * a - lr * g;  // velocity
-        p += a;
-        if (out) *out = a;
-        return;
+        d = a;
+        break;
       }
       case TrainerKind::adadelta: {
         // Zeiler 2012, Algorithm 1: E[g²] ← ρE[g²] + (1-ρ)g²; Δx = -RMS[Δx]/RMS[g]·g;
         // E[Δx²] ← ρE[Δx²] + (1-ρ)Δx².
         const auto rho = static_cast<Scalar>(config_.rho);
         a = rho * a + (Scalar(1) - rho) * g.square();
-        auto dx = (-lr * ((b + eps).sqrt() / (a + eps).sqrt()) * g).eval();
-        b = rho * b + (Scalar(1) - rho) * dx.square();
-        p += dx;
-        if (out) *out = dx;
-        return;
+        d = -lr * ((b + eps).sqrt() / (a + eps).sqrt()) * g;
+        b = rho * b + (Scalar(1) - rho) * d.square();
+        break;
       }
       case TrainerKind::adam: {
         const auto b1 = static_cast<Scalar>(config_.beta1);
         const auto b2 = static_cast<Scalar>(config_.beta2);
         a = b1 * a + (Scalar(1) - b1) * g;
         b = b2 * b + (Scalar(1) - b2) * g.square();
-        const auto t = static_cast<double>(steps_);
-        const auto c1 = static_cast<Scalar>(1.0 - std::pow(config_.beta1, t));
-        const auto c2 = static_cast<Scalar>(1.0 - std::pow(config_.beta2, t));
-        auto dx = (-lr * (a / c1) / ((b / c2).sqrt() + eps)).eval();
-        p += dx;
-        if (out) *out = dx;
-        return;
+        d = -lr * (a / adam_c1) / ((b / adam_c2).sqrt() + eps);
+        break;
       }
     }
+    p += d;
   };
 
   for (std::size_t l = 0; l < params.layer_count(); ++l) {
-    if (applied != nullptr) {
-      auto w_out = applied->weights[l].array();
-      auto b_out = applied->biases[l].array();
-      update(params.weights[l].array(), gradient.weights[l].array(), first_.weights[l].array(),
-             second_.weights[l].array(), &w_out);
-      update(params.biases[l].array(), gradient.biases[l].array(), first_.biases[l].array(),
-             second_.biases[l].array(), &b_out);
-    } else {
-      using WOut = decltype(params.weights[l].array());
-      using BOut = decltype(params.biases[l].array());
-      update(params.weights[l].array(), gradient.weights[l].array(), first_.weights[l].array(),
-             second_.weights[l].array(), static_cast<WOut*>(nullptr));
-      update(params.biases[l].array(), gradient.biases[l].array(), first_.biases[l].array(),
-             second_.biases[l].array(), static_cast<BOut*>(nullptr));
-    }
+    update(params.weights[l].array(), gradient.weights[l].array(), first_.weights[l].array(),
+           second_.weights[l].array(), delta.weights[l].array());
+    update(params.biases[l].array(), gradient.biases[l].array(), first_.biases[l].array(),
+           second_.biases[l].array(), delta.biases[l].array());
   }
 }
 

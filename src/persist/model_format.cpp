@@ -112,11 +112,13 @@ std::span<const std::uint8_t> unframe_model(std::span<const std::uint8_t> bytes,
 }
 
 void write_file_atomically(const std::filesystem::path& file, std::span<const std::uint8_t> bytes) {
+  // The name is unique to this process and call, and O_EXCL refuses to reuse a file that another
+  // writer left behind, so two savers can never rename each other's half-written file into place.
   static std::atomic<unsigned> counter{0};
   std::filesystem::path tmp = file;
-  tmp += ".tmp-" + std::to_string(counter.fetch_add(1));
 #if defined(FIDO_HAVE_POSIX_IO)
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  tmp += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter.fetch_add(1));
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) io_fail(tmp, "cannot create");
   std::size_t written = 0;
   while (written < bytes.size()) {
@@ -131,13 +133,17 @@ void write_file_atomically(const std::filesystem::path& file, std::span<const st
     }
     written += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const int saved = errno;
+  const bool synced = ::fsync(fd) == 0;
+  const int sync_error = errno;
+  const bool closed = ::close(fd) == 0;
+  if (!synced || !closed) {
+    const int saved = synced ? errno : sync_error;
     ::unlink(tmp.c_str());
     errno = saved;
     io_fail(tmp, "cannot flush");
   }
 #else
+  tmp += ".tmp-" + std::to_string(counter.fetch_add(1));
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));

@@ -31,7 +31,7 @@ std::vector<std::uint8_t> frame_model(ModelKind kind, std::span<const std::uint8
 std::span<const std::uint8_t> unframe_model(std::span<const std::uint8_t> bytes, ModelKind kind,
                                             const std::string& source);
 
-// Writes to "<file>.tmp-<n>" in the same folder, flushes it to disk and renames it over `file`,
+// Writes to "<file>.tmp-<pid>-<n>" in the same folder, flushes it to disk and renames it over `file`,
 // so a crash leaves either the old model or the new one. Throws ModelError on failure.
 void write_file_atomically(const std::filesystem::path& file, std::span<const std::uint8_t> bytes);
 // Reads a whole file. Throws ModelError naming the file when it cannot.

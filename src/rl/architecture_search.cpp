@@ -35,10 +35,10 @@ double trained_error(WireFitQ& model, const ReplayMemory& memory, const std::vec
 }  // namespace
 
 void resize_model(WireFitQ& model, std::size_t hidden, std::size_t wires, Rng& rng) {
-  const std::size_t h = model.hidden_width();
-  if (model.network().hidden_layers() > 0) {
-    if (hidden > h) model.add_neurons(hidden - h, rng);
-    if (hidden < h) model.prune_neurons(h - hidden);
+  for (std::size_t l = 0; l < model.network().hidden_layers(); ++l) {
+    const std::size_t h = model.network().hidden_width(l);
+    if (hidden > h) model.add_neurons(l, hidden - h, rng);
+    if (hidden < h) model.prune_neurons(l, h - hidden);
   }
   const std::size_t w = model.wire_count();
   if (wires > w) model.add_wires(wires - w, rng);
@@ -54,10 +54,14 @@ bool ArchitectureSearch::step(WireFitQ& model, const ReplayMemory& memory, Rng& 
   const double delta_h = rng.coin() ? 1.0 : -1.0;  // Bernoulli ±1 perturbation Δ_n
   const double delta_w = rng.coin() ? 1.0 : -1.0;
 
-  std::vector<std::size_t> train, score;
-  for (std::size_t i = 0; i < s.sample; ++i) {
-    (i % 2 == 0 ? train : score).push_back(rng.below(memory.size()));
-  }
+  // Disjoint halves of a sample without replacement (a partial Fisher-Yates shuffle of the ages),
+  // so that J is scored only on experiences the candidate did not train on.
+  std::vector<std::size_t> ages(memory.size());
+  for (std::size_t i = 0; i < ages.size(); ++i) ages[i] = i;
+  for (std::size_t i = 0; i < s.sample; ++i) std::swap(ages[i], ages[i + rng.below(ages.size() - i)]);
+  const auto half = static_cast<std::ptrdiff_t>(s.sample / 2);
+  const std::vector<std::size_t> train(ages.begin(), ages.begin() + half);
+  const std::vector<std::size_t> score(ages.begin() + half, ages.begin() + static_cast<std::ptrdiff_t>(s.sample));
 
   const std::size_t h = model.hidden_width();
   const std::size_t w = model.wire_count();

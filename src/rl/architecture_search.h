@@ -30,7 +30,8 @@ struct SpsaSettings {
   std::size_t epochs = 2;
 };
 
-// Resizes `model` to `hidden` neurons per hidden layer and `wires` wires.
+// Resizes `model` to `hidden` neurons in every hidden layer and `wires` wires. The SPSA iterate
+// follows the first hidden layer's width; deeper layers are brought to the same width.
 void resize_model(WireFitQ& model, std::size_t hidden, std::size_t wires, Rng& rng);
 
 class ArchitectureSearch {

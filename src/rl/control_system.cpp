@@ -67,6 +67,8 @@ ControlSystem::Impl::Impl(ControlSystemConfig cfg)
   pending_action = Vector::Zero(dims);
   state_buffer = pending_state;
   next_state_buffer = pending_state;
+  query_state = pending_state;
+  query_action = pending_action;
   refresh_temperature();
 }
 
@@ -139,12 +141,10 @@ std::vector<double> ControlSystem::choose_action(std::span<const double> state) 
 
 std::vector<double> ControlSystem::best_action(std::span<const double> state) const {
   const Impl& m = *impl_;
-  Vector& s = m.query_action;  // scratch reused for the state, then the action
-  s.resize(static_cast<Eigen::Index>(m.config.state_dims));
-  m.load_state(state, s, "state");
-  const auto wires = m.model.wires(s, m.query_workspace);
-  rl::greedy_action(wires, s);
-  return m.denormalise(s);
+  m.load_state(state, m.query_state, "state");
+  const auto wires = m.model.wires(m.query_state, m.query_workspace);
+  rl::greedy_action(wires, m.query_action);
+  return m.denormalise(m.query_action);
 }
 
 void ControlSystem::reward(double reward, std::span<const double> new_state) {
@@ -157,8 +157,11 @@ void ControlSystem::reward(double reward, std::span<const double> new_state) {
   m.load_state(new_state, m.next_state_buffer, "new_state");
 
   const auto r = static_cast<Scalar>(reward);
-  m.uncertainty = m.model.update(m.pending_state, m.pending_action, r, m.next_state_buffer);
-  m.refresh_temperature();
+  const double change = m.model.update(m.pending_state, m.pending_action, r, m.next_state_buffer);
+  if (std::isfinite(change)) {  // a skipped update leaves the uncertainty as it was
+    m.uncertainty = change;
+    m.refresh_temperature();
+  }
   m.pending = false;
   ++m.rewards;
   if (m.config.experience_replay) {

@@ -42,6 +42,23 @@ void check_work_bounds(const ControlSystemConfig& c) {
   cap(c.replay_max, 4096, "replay_max");
   cap(c.spsa_sample, 4096, "spsa_sample");
   cap(c.spsa_epochs, 100, "spsa_epochs");
+  // Each count is bounded above; so is their product, the work of one call. One reward() does up
+  // to (1 + replay_max) updates of wire_steps Eq. 4 gradients over max_wires wires plus
+  // network_steps passes; one choose_action() values (wires + candidates) actions over the wires.
+  const double update_work = static_cast<double>(1 + c.replay_max) *
+                             static_cast<double>(c.wire_steps * c.max_wires + c.network_steps);
+  if (update_work > 2e6) {
+    util::fail_field(kOwner, "replay_max", std::to_string(c.replay_max),
+                     "with wire_steps, max_wires and network_steps, one reward() would do more than "
+                     "2e6 wire or network steps");
+  }
+  const double choice_work = static_cast<double>(c.max_wires + c.random_candidates + c.local_candidates) *
+                             static_cast<double>(c.max_wires);
+  if (choice_work > 4e6) {
+    util::fail_field(kOwner, "random_candidates", std::to_string(c.random_candidates),
+                     "with local_candidates and max_wires, one choose_action() would value more than "
+                     "4e6 wire pairs");
+  }
 }
 
 }  // namespace

@@ -38,7 +38,7 @@ struct ControlSystem::Impl {
   rl::BoltzmannSelector selector;
   Vector state_buffer, next_state_buffer;
   mutable nn::Network::Workspace query_workspace;
-  mutable Vector query_action;
+  mutable Vector query_state, query_action;
 
   void refresh_temperature();
   std::vector<double> denormalise(const Vector& action) const;

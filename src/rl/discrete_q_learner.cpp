@@ -93,6 +93,13 @@ std::vector<std::vector<double>> action_grid(std::span<const double> action_min,
       throw std::invalid_argument("action_grid: dimension " + std::to_string(d) + " has an empty box");
     }
   }
+  std::size_t total = 1;
+  for (std::size_t d = 0; d < action_min.size(); ++d) {
+    if (total > 65536 / levels) {
+      throw std::invalid_argument("action_grid: levels^dims exceeds 65536 actions");
+    }
+    total *= levels;
+  }
   std::vector<std::vector<double>> grid = {{}};
   for (std::size_t d = 0; d < action_min.size(); ++d) {
     std::vector<std::vector<double>> next;
@@ -210,7 +217,8 @@ void DiscreteQLearner::reward(double reward, std::span<const double> new_state) 
   util::check_reward("DiscreteQLearner", reward);
   m.load_state(new_state, m.next_state_buffer, "new_state");
   const auto r = static_cast<Scalar>(reward);
-  m.last_error = m.update(m.pending_state, m.pending_action, r, m.next_state_buffer);
+  const double error = m.update(m.pending_state, m.pending_action, r, m.next_state_buffer);
+  if (std::isfinite(error)) m.last_error = error;
   m.pending = false;
   ++m.rewards;
   if (!m.config.experience_replay) return;

@@ -81,6 +81,7 @@ std::unique_ptr<DiscreteQLearner::Impl> read_payload(ByteReader& r) {
   const DiscreteQLearnerConfig& c = m->config;
   Rng::State state;
   for (auto& word : state) word = r.u64();
+  if (state == Rng::State{}) r.fail("corrupted: the random generator's state is all zero");
   m->rng.set_state(state);
   nn::Network net = persist::read_network(r);
   if (net.inputs() != c.state_dims || net.outputs() != c.actions.size() ||

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 
 #include "fido/assert.h"
 
@@ -103,8 +104,9 @@ void WireFitQ::fit_network(const Eigen::Ref<const Vector>& state, const Matrix& 
   const Eigen::Map<const Vector> target(target_wires.data(), target_wires.size());
   for (std::size_t step = 0; step < update_.network_steps; ++step) {
     const Vector& out = net_.forward(state, ws_);
+    output_gradient_.noalias() = out - target;  // ∂/∂out of ½|out - target|²
     gradient_.zeros_like(net_.parameters());
-    net_.backward(ws_, out - target, gradient_);  // ∂/∂out of ½|out - target|²
+    net_.backward(ws_, output_gradient_, gradient_);
     if (!gradient_.all_finite()) return;  // never let an overflow into the weights
     trainer_.step(net_.parameters(), gradient_, &applied_);
     // Eq. 10 records Σ_b ∂E/∂w · Δw(b) for every weight.
@@ -124,9 +126,10 @@ double WireFitQ::update(const Eigen::Ref<const Vector>& state, const Eigen::Ref<
   const Scalar target = (Scalar(1) - update_.learning_rate) * q +
                         update_.learning_rate * (reward + update_.discount * future);
   // A diverged or poisoned model must not spread NaN into the weights: skip such an update.
-  if (!std::isfinite(target) || !old_wires_.allFinite()) return 0.0;
+  if (!std::isfinite(target) || !old_wires_.allFinite()) return std::numeric_limits<double>::quiet_NaN();
   new_wires_ = old_wires_;
   descend_wires(action, target, new_wires_);
+  if (!new_wires_.allFinite()) return std::numeric_limits<double>::quiet_NaN();
   fit_network(state, new_wires_);
   return static_cast<double>((new_wires_ - old_wires_).squaredNorm() /
                              static_cast<Scalar>(new_wires_.size()));
@@ -148,12 +151,10 @@ void WireFitQ::edit_shapes(const std::function<void(nn::Parameters&)>& edit) {
   edit(period_start_);
 }
 
-void WireFitQ::add_neurons(std::size_t count, Rng& rng) {
-  for (std::size_t l = 0; l < net_.hidden_layers(); ++l) {
-    for (std::size_t n = 0; n < count; ++n) {
-      const std::size_t index = net_.add_hidden_neuron(l, rng);
-      edit_shapes([&](nn::Parameters& p) { nn::insert_hidden_neuron(p, l, index); });
-    }
+void WireFitQ::add_neurons(std::size_t layer, std::size_t count, Rng& rng) {
+  for (std::size_t n = 0; n < count; ++n) {
+    const std::size_t index = net_.add_hidden_neuron(layer, rng);
+    edit_shapes([&](nn::Parameters& p) { nn::insert_hidden_neuron(p, layer, index); });
   }
 }
 
@@ -177,15 +178,13 @@ Vector WireFitQ::neuron_sensitivity(std::size_t layer) const {
   return (in.rowwise().sum() + bias + out.colwise().sum().transpose()).matrix();
 }
 
-void WireFitQ::prune_neurons(std::size_t count) {
-  for (std::size_t l = 0; l < net_.hidden_layers(); ++l) {
-    for (std::size_t n = 0; n < count && net_.hidden_width(l) > 1; ++n) {
-      Eigen::Index weakest = 0;
-      neuron_sensitivity(l).minCoeff(&weakest);
-      const auto index = static_cast<std::size_t>(weakest);
-      net_.remove_hidden_neuron(l, index);
-      edit_shapes([&](nn::Parameters& p) { nn::erase_hidden_neuron(p, l, index); });
-    }
+void WireFitQ::prune_neurons(std::size_t layer, std::size_t count) {
+  for (std::size_t n = 0; n < count && net_.hidden_width(layer) > 1; ++n) {
+    Eigen::Index weakest = 0;
+    neuron_sensitivity(layer).minCoeff(&weakest);
+    const auto index = static_cast<std::size_t>(weakest);
+    net_.remove_hidden_neuron(layer, index);
+    edit_shapes([&](nn::Parameters& p) { nn::erase_hidden_neuron(p, layer, index); });
   }
 }
 

@@ -48,7 +48,8 @@ class WireFitQ {
   Scalar max_q(const Eigen::Ref<const Vector>& state, nn::Network::Workspace& ws) const;
 
   // One Q-learning update for an experience. Returns the mean squared change of the wires
-  // (the paper's uncertainty sample, §3.2).
+  // (the paper's uncertainty sample, §3.2), or NaN when the update was skipped because the model
+  // or the target is not finite (the model is then left as it was).
   double update(const Eigen::Ref<const Vector>& state, const Eigen::Ref<const Vector>& action,
                 Scalar reward, const Eigen::Ref<const Vector>& next_state);
 
@@ -59,10 +60,11 @@ class WireFitQ {
                        nn::Network::Workspace& ws) const;
 
   // --- architecture edits (each keeps the trainer state and the pruning statistics aligned) ---
-  void add_neurons(std::size_t count, Rng& rng);     // to every hidden layer
-  void prune_neurons(std::size_t count);             // least sensitive first (Eq. 10), per layer
+  void add_neurons(std::size_t layer, std::size_t count, Rng& rng);
+  void prune_neurons(std::size_t layer, std::size_t count);  // least sensitive first (Eq. 10)
   void add_wires(std::size_t count, Rng& rng);
-  void remove_wires(std::size_t count);              // lowest q first
+  // Removes the wires whose q output bias (the state-independent part of q) is lowest.
+  void remove_wires(std::size_t count);
   // Per-neuron sensitivity of hidden layer `layer` by Eq. 10, summed over its weights.
   Vector neuron_sensitivity(std::size_t layer) const;
   // Starts a new recording period for Eq. 10.
@@ -105,6 +107,7 @@ class WireFitQ {
   nn::Network::Workspace ws_, ws_next_;
   nn::Parameters gradient_, applied_;
   Matrix old_wires_, new_wires_, wire_gradient_;
+  Vector output_gradient_;
 };
 
 }  // namespace fido::rl

@@ -62,6 +62,7 @@ class Trainer {
   TrainerConfig config_;
   Parameters first_;
   Parameters second_;
+  Parameters scratch_;  // the step, when the caller does not ask for it
   std::uint64_t steps_ = 0;
 };
 
