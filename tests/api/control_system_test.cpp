@@ -760,3 +760,26 @@ TEST(ControlSystemDeterminism, SameSeedSameRunDifferentSeedDifferentRun) {
 }
 
 }  // namespace
+
+// Regression: each work count was bounded but their product was not, so a config (or a model file
+// with a repaired checksum) could make one reward() run for hours.
+TEST(ControlSystemConfigBounds, RejectsAProductOfWorkCountsThatWouldNeverFinish) {
+  fido::ControlSystemConfig c;
+  c.state_dims = 1;
+  c.action_min = {0.0};
+  c.action_max = {1.0};
+  c.replay_min = 1;
+  c.replay_max = 4096;
+  c.wire_steps = 1000;
+  c.max_wires = 1024;
+  try {
+    c.validate();
+    FAIL() << "accepted a config whose reward() would take ~4e9 wire steps";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("replay_max"), std::string::npos) << e.what();
+  }
+  c.replay_max = 64;
+  c.wire_steps = 8;
+  c.max_wires = 16;
+  EXPECT_NO_THROW(c.validate());
+}

@@ -582,3 +582,14 @@ TEST(DiscreteQLearnerDeterminism, SameSeedSameRunDifferentSeedDifferentRun) {
 }
 
 }  // namespace
+
+// Regression: levels^dims was never checked, so a big grid overflowed the reserve() and then grew
+// until memory ran out.
+TEST(ActionGridBounds, RefusesMoreThan65536Actions) {
+  const std::vector<double> lo(8, 0.0), hi(8, 1.0);
+  EXPECT_THROW(fido::action_grid(lo, hi, 5), std::invalid_argument);  // 390625 actions
+  const std::vector<double> lo64(64, 0.0), hi64(64, 1.0);
+  EXPECT_THROW(fido::action_grid(lo64, hi64, 1000), std::invalid_argument);  // would overflow
+  EXPECT_EQ(fido::action_grid(std::vector<double>(4, 0.0), std::vector<double>(4, 1.0), 16).size(),
+            65536u);
+}
