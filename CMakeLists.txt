@@ -28,6 +28,7 @@ add_library(fido
   src/nn/parameters.cpp
   src/nn/trainer.cpp
   src/persist/byte_io.cpp
+  src/persist/model_file.cpp
   src/persist/model_format.cpp
   src/persist/nn_io.cpp
   src/persist/replay_io.cpp
@@ -123,6 +124,35 @@ if(FIDO_BUILD_TOOLS)
   target_link_libraries(fido_bench PUBLIC fido::fido PRIVATE nlohmann_json::nlohmann_json
                         Threads::Threads)
   fido_set_warnings(fido_bench)
+
+  # fido::serve: the training app's session, HTTP server and embedded page (docs/protocol.md).
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+  file(GLOB fido_web_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/web/*)
+  list(SORT fido_web_files)
+  string(REPLACE ";" "|" fido_web_list "${fido_web_files}")
+  set(fido_web_cpp ${PROJECT_BINARY_DIR}/generated/web_assets.cpp)
+  add_custom_command(OUTPUT ${fido_web_cpp}
+    COMMAND ${CMAKE_COMMAND} -DOUTPUT=${fido_web_cpp} "-DFILES=${fido_web_list}"
+            -P ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
+    DEPENDS ${fido_web_files} ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
+    COMMENT "Embedding web/ into the fido program"
+    VERBATIM)
+  add_library(fido_serve
+    src/serve/http_server.cpp
+    src/serve/model_saver.cpp
+    src/serve/sim_robot.cpp
+    src/serve/status_json.cpp
+    src/serve/training_session.cpp
+    ${fido_web_cpp}
+  )
+  add_library(fido::serve ALIAS fido_serve)
+  set_target_properties(fido_serve PROPERTIES CXX_EXTENSIONS OFF)
+  target_include_directories(fido_serve PRIVATE ${PROJECT_SOURCE_DIR}/src/serve)
+  target_link_libraries(fido_serve PUBLIC fido::fido fido::sim
+                        PRIVATE nlohmann_json::nlohmann_json PkgConfig::HTTPLIB Threads::Threads)
+  fido_set_warnings(fido_serve)
+
   add_subdirectory(src/cli)
 endif()
 

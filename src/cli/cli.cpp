@@ -22,12 +22,6 @@
 namespace fido::cli {
 namespace {
 
-// A bad command line, detected after CLI11's parse; its message is one line.
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
 // The `bench` subcommand's options as typed; numbers are parsed by parse_count() so that "-5"
 // or "3x" are refused rather than wrapped around.
 struct BenchOptions {
@@ -215,15 +209,73 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
   bench_app->add_flag("--ablate", options.ablate,
                       "Also run Fido with each mechanism switched off, in an ablation table");
 
+  ServeOptions serve;
+  CLI::App* serve_app = app.add_subcommand(
+      "serve", "Serve the training app: a person trains the (simulated) robot from a browser.");
+  serve_app->add_option("--robot", serve.robot, "Robot backend")
+      ->check(CLI::IsMember({"sim"}))
+      ->capture_default_str();
+  serve_app->add_option("--task", serve.task,
+                        "The simulator's task (" + join(registry.names, ", ") + ")")
+      ->type_name("NAME")
+      ->capture_default_str();
+  serve_app->add_option("--host", serve.host, "Address to listen on; 0.0.0.0 for every interface")
+      ->capture_default_str();
+  serve_app->add_option("--port", serve.port, "Port; 0 picks a free one")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
+  serve_app->add_option("--token", serve.token,
+                        "Access token (default: $FIDO_TOKEN, else a random one)")
+      ->type_name("TOKEN");
+  serve_app->add_option("--model", serve.model,
+                        "Model file: loaded at start if it exists, saved on changes and at exit")
+      ->type_name("FILE");
+  serve_app->add_option("--autosave", serve.autosave, "Save every N rewards (0: only on events)")
+      ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{1000000}))
+      ->type_name("N")
+      ->capture_default_str();
+  serve_app->add_option("--rate", serve.rate, "Control steps per second")
+      ->check(CLI::Range(0.01, 1000.0))
+      ->type_name("HZ")
+      ->capture_default_str();
+  serve_app->add_option("--actions-per-reward", serve.actions_per_reward,
+                        "Train mode waits for a reward after K actions")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1000}))
+      ->type_name("K")
+      ->capture_default_str();
+  serve_app->add_flag("--autoreward", serve.autoreward,
+                      "The task's taskmaster gives the rewards (a hands-free demo)");
+  serve_app->add_option("--mode", serve.mode, "Mode at start")
+      ->check(CLI::IsMember({"train", "run", "paused"}))
+      ->capture_default_str();
+  serve_app->add_option("--seed", serve.seed, "Seed of a new model and of the simulator")
+      ->capture_default_str();
+  serve_app->add_flag("--no-qr", serve.quiet_qr, "Do not print the QR code");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {  // --help, --help-all, --version
     return app.exit(e, env.out, env.err);
   } catch (const CLI::ParseError& e) {
-    const std::string command = bench_app->parsed() ? "fido bench" : "fido";
+    const std::string command = bench_app->parsed()   ? "fido bench"
+                                : serve_app->parsed() ? "fido serve"
+                                                      : "fido";
     env.err << command << ": error: " << one_line(e.what()) << " (see " << command
             << " --help)\n";
     return kExitUsage;
+  }
+
+  if (serve_app->parsed()) {
+    try {
+      if (!env.serve) throw std::runtime_error("this build of fido has no serve command");
+      return env.serve(serve, env);
+    } catch (const UsageError& e) {
+      env.err << "fido serve: error: " << one_line(e.what()) << " (see fido serve --help)\n";
+      return kExitUsage;
+    } catch (const std::exception& e) {
+      env.err << "fido serve: failed: " << one_line(e.what()) << '\n';
+      return kExitFailure;
+    }
   }
 
   try {

@@ -2,15 +2,19 @@
 //
 //   fido bench [--task NAME...] [--learner fido|discrete|both] [--runs N] [--seed S] [--cap N]
 //              [--jobs N] [--json FILE] [--plot FILE.svg] [--quick] [--ablate]
+//   fido serve [--task NAME] [--host H] [--port P] [--token T] [--model FILE] [--autosave N]
+//              [--rate HZ] [--actions-per-reward K] [--autoreward] [--mode M] [--seed S] [--no-qr]
 #pragma once
 
 #include <cstddef>
 #include <functional>
 #include <iosfwd>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "fido/bench/bench.h"
+#include "serve_command.h"
 
 namespace fido::cli {
 
@@ -37,6 +41,15 @@ struct Environment {
   std::ostream& err;         // errors and the progress bar
   bool err_is_terminal = false;  // draw the progress bar on `err`
   std::size_t hardware_threads = 1;  // --jobs' default
+  // Runs `fido serve` with its parsed options (run_serve in the real program); may throw
+  // UsageError for a bad option. Empty: the command reports that this build has none.
+  std::function<int(const ServeOptions&, const Environment&)> serve;
+};
+
+// A bad command line, detected after CLI11's parse; its message is one line.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 // Runs the program with argv[0..argc) and returns its exit code.

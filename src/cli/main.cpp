@@ -13,6 +13,6 @@ int main(int argc, char** argv) {
       fido::sim::task_names(),
       [](std::string_view name) { return fido::sim::make_task(name); }};
   const fido::cli::Environment env{std::cout, std::cerr, isatty(fileno(stderr)) != 0,
-                                   std::thread::hardware_concurrency()};
+                                   std::thread::hardware_concurrency(), fido::cli::run_serve};
   return fido::cli::run(argc, argv, tasks, env);
 }

@@ -55,7 +55,9 @@ void DriveTask::place(const Pose& robot, Vec2 target) {
   world_.record_trail();
 }
 
-double DriveTask::distance() const { return norm(world_.target.position - world_.robot.position); }
+double DriveTask::distance() const { return detail::target_distance(world_); }
+
+void DriveTask::move_target(Vec2 target) { detail::move_target(world_, target, spec_.name); }
 
 std::vector<double> DriveTask::observe() const {
   const auto s = drive_state(world_.robot, world_.target.position);

@@ -50,7 +50,9 @@ void FloatTask::place(Vec2 robot, Vec2 target) {
   world_.record_trail();
 }
 
-double FloatTask::distance() const { return norm(world_.target.position - world_.robot.position); }
+double FloatTask::distance() const { return detail::target_distance(world_); }
+
+void FloatTask::move_target(Vec2 target) { detail::move_target(world_, target, spec_.name); }
 
 std::vector<double> FloatTask::observe() const {
   const auto s = float_state(world_.robot.position, world_.target.position);

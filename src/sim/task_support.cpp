@@ -46,4 +46,15 @@ Vec2 draw_target(Rng& rng, Vec2 centre) {
 
 double draw_heading(Rng& rng) { return kPi - 2.0 * kPi * rng.uniform(); }
 
+void move_target(World& world, Vec2 position, const std::string& task) {
+  if (!std::isfinite(position.x) || !std::isfinite(position.y)) {
+    throw std::invalid_argument(task + " move_target: the position is not finite");
+  }
+  world.target.position = position;
+}
+
+double target_distance(const World& world) {
+  return norm(world.target.position - world.robot.position);
+}
+
 }  // namespace fido::sim::detail

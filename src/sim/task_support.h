@@ -11,6 +11,7 @@
 #include "fido/rng.h"
 #include "fido/sim/geometry.h"
 #include "fido/sim/task.h"
+#include "fido/sim/world.h"
 
 namespace fido::sim::detail {
 
@@ -36,5 +37,11 @@ void checked_action(std::span<const double> action, const TaskSpec& spec, const 
 Vec2 draw_target(Rng& rng, Vec2 centre);
 // A heading uniform in (-pi, pi].
 double draw_heading(Rng& rng);
+
+// Moves world.target to `position` mid-trial (float, drive). Throws std::invalid_argument naming
+// `task` for a non-finite position, leaving the world unchanged.
+void move_target(World& world, Vec2 position, const std::string& task);
+// The robot's distance to the target.
+double target_distance(const World& world);
 
 }  // namespace fido::sim::detail

@@ -32,7 +32,7 @@ Outcome run_cli(std::vector<std::string> args) {
   std::ostringstream out, err;
   const fido::cli::TaskRegistry tasks{fido::bench::testing::fake_task_names(),
                                       fido::bench::testing::make_fake_task};
-  const fido::cli::Environment env{out, err, false, 2};
+  const fido::cli::Environment env{out, err, false, 2, {}};
   Outcome o;
   o.code = fido::cli::run(static_cast<int>(argv.size()), argv.data(), tasks, env);
   o.out = out.str();

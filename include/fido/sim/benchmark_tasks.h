@@ -73,6 +73,9 @@ class FloatTask final : public Task {
 
   // Starts a trial with the robot and the target placed by hand.
   void place(Vec2 robot, Vec2 target);
+  // Moves the target mid-trial (a person dragging it); the robot and the trial go on. Throws
+  // std::invalid_argument for a non-finite position.
+  void move_target(Vec2 target);
   double distance() const;
   const World& world() const { return world_; }
 
@@ -101,6 +104,9 @@ class DriveTask final : public Task {
   std::uint64_t trials_completed() const override { return trials_; }
 
   void place(const Pose& robot, Vec2 target);
+  // Moves the target mid-trial (a person dragging it); the robot and the trial go on. Throws
+  // std::invalid_argument for a non-finite position.
+  void move_target(Vec2 target);
   double distance() const;
   const World& world() const { return world_; }
 

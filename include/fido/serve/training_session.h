@@ -1,0 +1,116 @@
+// A training session: one robot, one learner, and the control loop between them (paper §4.3).
+//
+// The session owns one learner thread. Only that thread touches the learner and the robot; every
+// command (a reward, a mode change, save, ...) is queued to it and answered when it has taken
+// effect, so any number of callers on any threads are serialised. Each control step is
+//   state = robot.sense() → choose_action (train) or best_action (run) → robot.act(action)
+// and in train mode the robot waits for a reward after `actions_per_reward` actions.
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "fido/serve/robot.h"
+#include "fido/sim/geometry.h"
+
+namespace fido::serve {
+
+enum class Mode { train, run, paused };
+std::string_view to_string(Mode mode);
+// "train", "run", "paused"; nullopt for anything else.
+std::optional<Mode> parse_mode(std::string_view text);
+
+struct SessionConfig {
+  double rate_hz = 10.0;               // control steps per second, in (0, 1000]
+  std::size_t actions_per_reward = 1;  // train mode waits for a reward after this many, [1, 1000]
+  bool autoreward = false;             // the robot's taskmaster gives the rewards
+  std::optional<std::filesystem::path> model;  // loaded at start if it exists; saved to
+  std::size_t autosave_every = 25;     // rewards between automatic saves; 0 = only on events
+  Mode initial_mode = Mode::train;
+  std::uint64_t seed = 0;              // a new learner's seed
+
+  // Throws std::invalid_argument naming the first bad field.
+  void validate() const;
+};
+
+// What a user sees of the session. Produced by the learner thread after every change.
+struct SessionStatus {
+  Mode mode = Mode::paused;
+  std::uint64_t rewards = 0;  // applied to the model so far (kept in the model file)
+  double uncertainty = 0.0;
+  double temperature = 0.0;
+  std::uint64_t actions = 0;  // since the session started
+  std::size_t actions_per_reward = 1;
+  bool waiting_for_reward = false;
+  bool autoreward = false;
+  std::optional<double> last_reward;
+  std::string robot;
+  std::optional<std::string> task;  // the simulator's task
+  std::vector<double> state, action;
+  std::optional<std::string> fault;       // the robot failure that paused it
+  std::optional<std::string> save_error;  // the last failed save
+  std::optional<std::string> model;
+  std::optional<std::uint64_t> saved_rewards;  // `rewards` at the last successful save
+  double rate_hz = 0.0;
+  std::uint64_t version = 0;  // increases with every change
+};
+
+// A command that is valid but cannot apply now (HTTP 409): nothing was changed.
+class CommandRefused : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class TrainingSession {
+ public:
+  // Takes the robot; loads config.model when it exists, else starts a new ControlSystem for the
+  // robot's spec. Throws ModelError for a bad model file, std::invalid_argument for a bad config
+  // or a model whose dimensions do not match the robot. The learner thread starts at once.
+  TrainingSession(std::unique_ptr<Robot> robot, SessionConfig config);
+  // shutdown().
+  ~TrainingSession();
+  TrainingSession(const TrainingSession&) = delete;
+  TrainingSession& operator=(const TrainingSession&) = delete;
+
+  // Commands. Each returns the status after it took effect, or throws CommandRefused (nothing
+  // changed) or std::invalid_argument (a bad argument; nothing changed). They throw
+  // std::runtime_error when the session has shut down or the learner thread does not answer
+  // within the timeout.
+  SessionStatus reward(double reward);       // train mode, after a first action; r in [-1, 1]
+  SessionStatus set_mode(Mode mode);         // saves the model when config.model is set
+  SessionStatus save();                      // refused without config.model; waits for the file
+  SessionStatus load();                      // refused without config.model or a good file
+  SessionStatus reset();                     // forgets everything learned, restarts the robot
+  // Moves a world object of the simulated robot; refused for other robots or unknown objects.
+  SessionStatus move_object(std::string_view object, sim::Vec2 position);
+
+  // The latest status, without queueing.
+  SessionStatus status() const;
+  // The latest {"status": ..., "world": ...} JSON document (docs/protocol.md, Events), and its
+  // version. Built once per change, shared by every reader.
+  std::shared_ptr<const std::string> snapshot_json(std::uint64_t* version = nullptr) const;
+  // The latest world snapshot JSON, or nullptr when the robot has no world to show.
+  std::shared_ptr<const std::string> world_json() const;
+  // Blocks until the version differs from `seen`, the timeout passes, or the session shuts
+  // down. Returns the version now.
+  std::uint64_t wait_for_change(std::uint64_t seen, std::chrono::milliseconds timeout) const;
+
+  // Stops the learner thread, stops the robot and saves the model (config.model), waiting for the
+  // file. Idempotent; commands after it throw.
+  void shutdown();
+  bool is_shut_down() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace fido::serve

@@ -1,0 +1,143 @@
+#include "serve_command.h"
+
+#include <arpa/inet.h>
+#include <ifaddrs.h>
+#include <netinet/in.h>
+#include <pthread.h>
+#include <signal.h>
+
+#include <cstdlib>
+#include <memory>
+#include <ostream>
+#include <stdexcept>
+
+#include "cli.h"
+#include "fido/errors.h"
+#include "fido/serve/http_server.h"
+#include "fido/serve/sim_robot.h"
+#include "fido/serve/training_session.h"
+#include "terminal_qr.h"
+
+namespace fido::cli {
+namespace {
+
+// The first non-loopback IPv4 address, for the URL a phone should open; empty when none.
+std::string lan_address() {
+  ifaddrs* list = nullptr;
+  if (getifaddrs(&list) != 0) return {};
+  std::string found;
+  for (ifaddrs* a = list; a != nullptr && found.empty(); a = a->ifa_next) {
+    if (a->ifa_addr == nullptr || a->ifa_addr->sa_family != AF_INET) continue;
+    char text[INET_ADDRSTRLEN] = {};
+    const auto* in = reinterpret_cast<const sockaddr_in*>(a->ifa_addr);
+    if (inet_ntop(AF_INET, &in->sin_addr, text, sizeof text) == nullptr) continue;
+    if (std::string(text).rfind("127.", 0) != 0) found = text;
+  }
+  freeifaddrs(list);
+  return found;
+}
+
+std::string url_host(const std::string& host) {
+  if (host == "0.0.0.0") {
+    const std::string lan = lan_address();
+    return lan.empty() ? "127.0.0.1" : lan;
+  }
+  if (host.find(':') != std::string::npos) return "[" + host + "]";
+  return host;
+}
+
+serve::SessionConfig session_config(const ServeOptions& o) {
+  serve::SessionConfig c;
+  if (!(o.rate > 0.0 && o.rate <= 1000.0)) throw UsageError("--rate must be in (0, 1000]");
+  c.rate_hz = o.rate;
+  if (o.actions_per_reward < 1 || o.actions_per_reward > 1000) {
+    throw UsageError("--actions-per-reward must be in [1, 1000]");
+  }
+  c.actions_per_reward = o.actions_per_reward;
+  c.autoreward = o.autoreward;
+  if (!o.model.empty()) c.model = o.model;
+  c.autosave_every = o.autosave;
+  const auto mode = serve::parse_mode(o.mode);
+  if (!mode) throw UsageError("--mode must be train, run or paused");
+  c.initial_mode = *mode;
+  c.seed = o.seed;
+  return c;
+}
+
+}  // namespace
+
+int run_serve(const ServeOptions& options, const Environment& env) {
+  if (options.robot != "sim") {
+    throw UsageError("--robot must be sim (the built-in simulator); real drivers plug into the "
+                     "Robot interface");
+  }
+  const serve::SessionConfig config = session_config(options);
+  serve::ServerConfig server_config;
+  server_config.host = options.host;
+  if (options.port < 0 || options.port > 65535) throw UsageError("--port must be in [0, 65535]");
+  server_config.port = options.port;
+  server_config.token = options.token;
+  if (server_config.token.empty()) {
+    const char* from_env = std::getenv("FIDO_TOKEN");
+    server_config.token = from_env != nullptr && *from_env != '\0' ? from_env : serve::random_token();
+  }
+  try {
+    server_config.validate();
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+
+  std::unique_ptr<serve::SimRobot> robot;
+  try {
+    robot = std::make_unique<serve::SimRobot>(options.task, options.seed);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--task: ") + e.what());
+  }
+
+  // Signals are taken by sigwait() below, so every thread must block them: block them before any
+  // thread starts.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  serve::TrainingSession session(std::move(robot), config);
+  serve::HttpServer server(session, server_config);
+  server.start();
+
+  const std::string url = "http://" + url_host(options.host) + ":" + std::to_string(server.port()) +
+                          "/?token=" + server_config.token;
+  env.out << "fido serve: " << url << '\n';
+  const serve::SessionStatus status = session.status();
+  env.out << "fido serve: robot sim, task " << options.task << ", mode "
+          << serve::to_string(status.mode) << ", " << status.rewards << " rewards so far"
+          << (config.model ? ", model " + config.model->string() : std::string(", no --model"))
+          << '\n';
+  if (options.host == "127.0.0.1" || options.host == "localhost") {
+    env.out << "fido serve: only this machine can connect; --host 0.0.0.0 lets a phone on your "
+               "network in\n";
+  }
+  if (!options.quiet_qr) env.out << terminal_qr(url);
+  env.out << "fido serve: Ctrl-C saves and stops" << std::endl;
+
+  int signal_number = 0;
+  sigwait(&signals, &signal_number);
+  env.out << "fido serve: " << (signal_number == SIGTERM ? "SIGTERM" : "SIGINT")
+          << ": saving and stopping" << std::endl;
+  server.stop();
+  session.shutdown();
+  const serve::SessionStatus last = session.status();
+  if (config.model) {
+    if (last.save_error) {
+      env.err << "fido serve: failed: saving " << config.model->string() << ": "
+              << *last.save_error << '\n';
+      return kExitFailure;
+    }
+    env.out << "fido serve: saved " << config.model->string() << " (" << last.rewards
+            << " rewards)" << std::endl;
+  }
+  return kExitOk;
+}
+
+}  // namespace fido::cli

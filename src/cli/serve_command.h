@@ -1,0 +1,30 @@
+// `fido serve`: the training app (docs/protocol.md). Options as typed, and the command itself.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace fido::cli {
+
+struct Environment;
+
+struct ServeOptions {
+  std::string robot = "sim";
+  std::string task = "drive";
+  std::string host = "127.0.0.1";
+  int port = 8080;
+  std::string token;  // empty: FIDO_TOKEN, else random
+  std::string model;  // empty: none
+  std::uint64_t autosave = 25;
+  double rate = 10.0;
+  std::uint64_t actions_per_reward = 1;
+  bool autoreward = false;
+  std::string mode = "train";
+  std::uint64_t seed = 0;
+  bool quiet_qr = false;  // no QR code (scripts, tests)
+};
+
+// Runs the server until SIGINT or SIGTERM, then saves the model and returns the exit code.
+int run_serve(const ServeOptions& options, const Environment& env);
+
+}  // namespace fido::cli

@@ -1,0 +1,88 @@
+#include "status_json.h"
+
+#include <cmath>
+
+namespace fido::serve {
+namespace {
+
+using nlohmann::json;
+
+template <class T>
+json optional_to_json(const std::optional<T>& value) {
+  return value ? json(*value) : json(nullptr);
+}
+
+json point(sim::Vec2 p) { return json{{"x", p.x}, {"y", p.y}}; }
+
+constexpr double kRobotRadius = 40.0;   // px: half the wheelbase, as render_svg draws it
+constexpr double kArenaRadius = 800.0;  // px: float and drive targets lie within 768
+
+json view_of(const sim::World& world, const std::string& task) {
+  if (task == "line" || task == "noisy-line") {
+    // The line is the x-axis and the robot drives along it: follow it in x.
+    return json{{"x", world.robot.position.x}, {"y", 0.0}, {"radius", 400.0}};
+  }
+  if (task == "flash") return json{{"x", 0.0}, {"y", 0.0}, {"radius", 200.0}};
+  return json{{"x", 0.0}, {"y", 0.0}, {"radius", kArenaRadius}};
+}
+
+}  // namespace
+
+json status_to_json(const SessionStatus& s) {
+  return json{
+      {"mode", std::string(to_string(s.mode))},
+      {"rewards", s.rewards},
+      {"uncertainty", s.uncertainty},
+      {"temperature", s.temperature},
+      {"actions", s.actions},
+      {"actions_per_reward", s.actions_per_reward},
+      {"waiting_for_reward", s.waiting_for_reward},
+      {"autoreward", s.autoreward},
+      {"last_reward", optional_to_json(s.last_reward)},
+      {"robot", s.robot},
+      {"task", optional_to_json(s.task)},
+      {"state", s.state},
+      {"action", s.action},
+      {"fault", optional_to_json(s.fault)},
+      {"save_error", optional_to_json(s.save_error)},
+      {"model", optional_to_json(s.model)},
+      {"saved_rewards", optional_to_json(s.saved_rewards)},
+      {"rate_hz", s.rate_hz},
+  };
+}
+
+json world_to_json(const sim::World& world, const std::string& task) {
+  json trail = json::array();
+  for (const sim::Vec2& p : world.trail) trail.push_back(json::array({p.x, p.y}));
+  json w{
+      {"robot",
+       {{"x", world.robot.position.x},
+        {"y", world.robot.position.y},
+        {"heading", world.robot.heading},
+        {"radius", kRobotRadius}}},
+      {"trail", std::move(trail)},
+      {"target", nullptr},
+      {"beacon", nullptr},
+      {"line", nullptr},
+      {"light", nullptr},
+      {"led", {{"r", world.outputs.led.r}, {"g", world.outputs.led.g}, {"b", world.outputs.led.b}}},
+      {"buzzer", {{"tone_hz", world.outputs.buzzer.tone_hz}, {"volume", world.outputs.buzzer.volume}}},
+      {"motors", world.outputs.motors},
+      {"view", view_of(world, task)},
+  };
+  if (world.target.present) {
+    json t = point(world.target.position);
+    t["radius"] = world.target.radius;
+    w["target"] = std::move(t);
+  }
+  if (world.beacon.present) w["beacon"] = point(world.beacon.position);
+  if (world.line.present) {
+    json l = point(world.line.point);
+    l["direction"] = world.line.direction;
+    w["line"] = std::move(l);
+  }
+  if (task == "flash") w["light"] = world.ambient_light;
+  return w;
+}
+
+}  // namespace fido::serve

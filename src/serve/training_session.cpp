@@ -1,0 +1,487 @@
+#include "fido/serve/training_session.h"
+
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <functional>
+#include <future>
+#include <mutex>
+#include <thread>
+#include <utility>
+
+#include "fido/control_system.h"
+#include "fido/errors.h"
+#include "fido/serve/sim_robot.h"
+#include "model_saver.h"
+#include "status_json.h"
+
+namespace fido::serve {
+
+std::string_view to_string(Mode mode) {
+  switch (mode) {
+    case Mode::train: return "train";
+    case Mode::run: return "run";
+    case Mode::paused: return "paused";
+  }
+  return "paused";
+}
+
+std::optional<Mode> parse_mode(std::string_view text) {
+  if (text == "train") return Mode::train;
+  if (text == "run") return Mode::run;
+  if (text == "paused") return Mode::paused;
+  return std::nullopt;
+}
+
+void SessionConfig::validate() const {
+  if (!(rate_hz > 0.0 && rate_hz <= 1000.0)) {
+    throw std::invalid_argument("rate_hz must be in (0, 1000], got " + std::to_string(rate_hz));
+  }
+  if (actions_per_reward < 1 || actions_per_reward > 1000) {
+    throw std::invalid_argument("actions_per_reward must be in [1, 1000], got " +
+                                std::to_string(actions_per_reward));
+  }
+  if (model && model->empty()) throw std::invalid_argument("model must not be an empty path");
+}
+
+namespace {
+
+// How long a caller waits for the learner thread to take a command.
+constexpr std::chrono::seconds kCommandTimeout{10};
+
+void check_matches(const ControlSystem& learner, const RobotSpec& robot, const std::string& file) {
+  const ControlSystemConfig& c = learner.config();
+  if (c.state_dims != robot.sensor_dims || c.action_min != robot.action_min ||
+      c.action_max != robot.action_max) {
+    throw std::invalid_argument(file + ": the model is for " + std::to_string(c.state_dims) +
+                                " sensors and " + std::to_string(c.action_dims()) +
+                                " actions in another box; this robot has " +
+                                std::to_string(robot.sensor_dims) + " sensors and " +
+                                std::to_string(robot.action_min.size()) + " actions");
+  }
+}
+
+ControlSystem new_learner(const RobotSpec& robot, std::uint64_t seed) {
+  ControlSystemConfig config;
+  config.state_dims = robot.sensor_dims;
+  config.action_min = robot.action_min;
+  config.action_max = robot.action_max;
+  config.seed = seed;
+  return ControlSystem(std::move(config));
+}
+
+}  // namespace
+
+struct TrainingSession::State {
+  State(std::unique_ptr<Robot> r, SessionConfig c)
+      : config(std::move(c)), robot(std::move(r)), learner(open_learner()) {}
+
+  ControlSystem open_learner() {
+    const RobotSpec& spec = robot->spec();
+    if (config.autoreward && !spec.has_taskmaster) {
+      throw std::invalid_argument("autoreward needs a robot with a taskmaster (the simulator)");
+    }
+    if (config.model && std::filesystem::exists(*config.model)) {
+      ControlSystem loaded = ControlSystem::load(*config.model);
+      check_matches(loaded, spec, config.model->string());
+      return loaded;
+    }
+    return new_learner(spec, config.seed);
+  }
+
+  // --- Learner thread -------------------------------------------------------------------------
+  void loop() {
+    auto next_tick = std::chrono::steady_clock::now();
+    const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(1.0 / config.rate_hz));
+    std::unique_lock lock(queue_mutex);
+    for (;;) {
+      while (!commands.empty()) {
+        std::function<void()> command = std::move(commands.front());
+        commands.pop_front();
+        lock.unlock();
+        command();
+        lock.lock();
+      }
+      if (stopping) return;
+      const auto now = std::chrono::steady_clock::now();
+      if (now >= next_tick) {
+        lock.unlock();
+        tick();
+        publish();
+        lock.lock();
+        next_tick += period;
+        if (next_tick < now) next_tick = now + period;  // fell behind: do not burst
+        continue;
+      }
+      wake.wait_until(lock, next_tick, [&] { return stopping || !commands.empty(); });
+    }
+  }
+
+  // One control step.
+  void tick() {
+    try {
+      switch (mode) {
+        case Mode::paused: return;
+        case Mode::run: {
+          state = robot->sense();
+          action = std::as_const(learner).best_action(state);
+          robot->act(action);
+          ++actions;
+          world_changed = true;
+          return;
+        }
+        case Mode::train: {
+          if (actions_since_reward >= config.actions_per_reward) {
+            if (!config.autoreward) {
+              hold();
+              return;
+            }
+            apply_reward(*robot->taskmaster_reward());
+          }
+          state = robot->sense();
+          action = learner.choose_action(state);
+          robot->act(action);
+          has_pending_action = true;
+          holding = false;
+          ++actions;
+          ++actions_since_reward;
+          world_changed = true;
+          return;
+        }
+      }
+    } catch (const std::exception& e) {
+      fail(e.what());
+    }
+  }
+
+  // Train mode, waiting for a reward: the robot outputs its stop action, once.
+  void hold() {
+    if (holding) return;
+    robot->stop();
+    holding = true;
+    world_changed = true;
+  }
+
+  void fail(const std::string& what) {
+    fault = what;
+    mode = Mode::paused;
+    robot->stop();
+    holding = false;
+    world_changed = true;
+  }
+
+  void apply_reward(double r) {
+    learner.reward(r, robot->sense());
+    actions_since_reward = 0;
+    last_reward = r;
+    if (config.autosave_every != 0 && learner.stats().rewards % config.autosave_every == 0) {
+      save_async();
+    }
+  }
+
+  // --- Saving ---------------------------------------------------------------------------------
+  std::optional<std::uint64_t> save_async() {
+    if (!saver) return std::nullopt;
+    return saver->submit(learner.to_bytes(), learner.stats().rewards);
+  }
+
+  // --- Commands (run on the learner thread) ---------------------------------------------------
+  void do_reward(double r) {
+    if (!std::isfinite(r) || r < -1.0 || r > 1.0) {
+      throw std::invalid_argument("reward must be a finite number in [-1, 1]");
+    }
+    if (mode != Mode::train) {
+      throw CommandRefused("rewards apply in train mode only; the mode is " +
+                           std::string(to_string(mode)));
+    }
+    if (!has_pending_action) throw CommandRefused("no action to reward yet");
+    try {
+      apply_reward(r);
+    } catch (const std::exception& e) {
+      fail(e.what());
+      throw CommandRefused(std::string("robot failure: ") + e.what());
+    }
+    holding = false;
+  }
+
+  void do_set_mode(Mode m) {
+    if (m != mode) {
+      mode = m;
+      save_async();
+    }
+    if (m != Mode::paused) fault.reset();
+    // A reward after this applies to an action taken after it.
+    has_pending_action = false;
+    actions_since_reward = 0;
+    holding = false;
+    if (m == Mode::paused) robot->stop();
+    world_changed = true;
+  }
+
+  void do_load() {
+    if (!config.model) throw CommandRefused("no model file: start with --model FILE");
+    if (!std::filesystem::exists(*config.model)) {
+      throw CommandRefused(config.model->string() + " does not exist yet");
+    }
+    try {
+      ControlSystem loaded = ControlSystem::load(*config.model);
+      check_matches(loaded, robot->spec(), config.model->string());
+      learner = std::move(loaded);
+    } catch (const std::exception& e) {
+      throw CommandRefused(e.what());
+    }
+    has_pending_action = false;
+    actions_since_reward = 0;
+  }
+
+  void do_reset() {
+    learner.reset();
+    robot->restart();
+    has_pending_action = false;
+    actions_since_reward = 0;
+    holding = false;
+    last_reward.reset();
+    world_changed = true;
+    save_async();
+  }
+
+  void do_move(std::string_view object, sim::Vec2 p) {
+    auto* sim_robot = dynamic_cast<SimRobot*>(robot.get());
+    if (sim_robot == nullptr) throw CommandRefused("this robot has no world to edit");
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
+      throw std::invalid_argument("x and y must be finite numbers");
+    }
+    if (!sim_robot->move_object(object, p)) {
+      throw CommandRefused("the " + sim_robot->task_name() + " task has no " +
+                           std::string(object) + " to move");
+    }
+    world_changed = true;
+  }
+
+  // --- Publishing -----------------------------------------------------------------------------
+  // Builds the status and the JSON documents; called on the learner thread after every change.
+  void publish() {
+    SessionStatus s;
+    s.mode = mode;
+    const LearnerStats stats = learner.stats();
+    s.rewards = stats.rewards;
+    s.uncertainty = stats.uncertainty;
+    s.temperature = stats.temperature;
+    s.actions = actions;
+    s.actions_per_reward = config.actions_per_reward;
+    s.waiting_for_reward = mode == Mode::train && !config.autoreward &&
+                           actions_since_reward >= config.actions_per_reward;
+    s.autoreward = config.autoreward;
+    s.last_reward = last_reward;
+    s.robot = robot->spec().name;
+    auto* sim_robot = dynamic_cast<const SimRobot*>(robot.get());
+    if (sim_robot) s.task = sim_robot->task_name();
+    s.state = state;
+    s.action = action;
+    s.fault = fault;
+    if (config.model) s.model = config.model->string();
+    if (saver) {
+      if (auto result = saver->last_result()) {
+        if (result->ok) {
+          saved_rewards = result->rewards;
+          save_error.reset();
+        } else {
+          save_error = result->error;
+        }
+      }
+    }
+    s.saved_rewards = saved_rewards;
+    s.save_error = save_error;
+    s.rate_hz = config.rate_hz;
+
+    std::shared_ptr<const std::string> world;
+    if (sim_robot && (world_changed || !published_world)) {
+      world = std::make_shared<const std::string>(
+          world_to_json(sim_robot->world(), sim_robot->task_name()).dump());
+      world_changed = false;
+    }
+    std::lock_guard lock(published_mutex);
+    if (world) published_world = std::move(world);
+    s.version = ++version;
+    auto doc = std::make_shared<std::string>("{\"status\":");
+    *doc += status_to_json(s).dump();
+    *doc += ",\"world\":";
+    *doc += published_world ? *published_world : std::string("null");
+    *doc += "}";
+    published_status = std::move(s);
+    published_snapshot = std::move(doc);
+    published_changed.notify_all();
+  }
+
+  // --- Queueing -------------------------------------------------------------------------------
+  SessionStatus call(std::function<void()> command) {
+    auto done = std::make_shared<std::promise<void>>();
+    std::future<void> result = done->get_future();
+    {
+      std::lock_guard lock(queue_mutex);
+      if (stopping) throw std::runtime_error("the session has shut down");
+      commands.emplace_back([this, done, command = std::move(command)] {
+        try {
+          command();
+          publish();
+          done->set_value();
+        } catch (...) {
+          done->set_exception(std::current_exception());
+        }
+      });
+    }
+    wake.notify_one();
+    if (result.wait_for(kCommandTimeout) != std::future_status::ready) {
+      throw std::runtime_error("the learner thread did not answer in time");
+    }
+    result.get();  // rethrows the command's exception
+    std::lock_guard lock(published_mutex);
+    return published_status;
+  }
+
+  SessionConfig config;
+  std::unique_ptr<Robot> robot;
+  ControlSystem learner;
+  std::unique_ptr<ModelSaver> saver;
+
+  // Learner-thread state.
+  Mode mode = Mode::paused;
+  std::uint64_t actions = 0;
+  std::size_t actions_since_reward = 0;
+  bool has_pending_action = false;
+  bool holding = false;
+  bool world_changed = true;
+  std::optional<double> last_reward;
+  std::optional<std::string> fault;
+  std::optional<std::string> save_error;
+  std::optional<std::uint64_t> saved_rewards;
+  std::vector<double> state, action;
+
+  // The command queue.
+  std::mutex queue_mutex;
+  std::condition_variable wake;
+  std::deque<std::function<void()>> commands;
+  bool stopping = false;
+  bool shut_down = false;
+  std::mutex shutdown_mutex;
+
+  // What readers see.
+  mutable std::mutex published_mutex;
+  mutable std::condition_variable published_changed;
+  SessionStatus published_status;
+  std::shared_ptr<const std::string> published_snapshot;
+  std::shared_ptr<const std::string> published_world;
+  std::uint64_t version = 0;
+
+  std::thread thread;
+};
+
+TrainingSession::TrainingSession(std::unique_ptr<Robot> robot, SessionConfig config) {
+  if (!robot) throw std::invalid_argument("TrainingSession: no robot");
+  config.validate();
+  state_ = std::make_unique<State>(std::move(robot), std::move(config));
+  State& s = *state_;
+  if (s.config.model) {
+    s.saver = std::make_unique<ModelSaver>(*s.config.model);
+    if (std::filesystem::exists(*s.config.model)) s.saved_rewards = s.learner.stats().rewards;
+  }
+  s.mode = s.config.initial_mode;
+  if (s.mode == Mode::paused) s.robot->stop();
+  s.publish();
+  s.thread = std::thread([&s] { s.loop(); });
+}
+
+TrainingSession::~TrainingSession() { shutdown(); }
+
+SessionStatus TrainingSession::reward(double reward) {
+  return state_->call([this, reward] { state_->do_reward(reward); });
+}
+
+SessionStatus TrainingSession::set_mode(Mode mode) {
+  return state_->call([this, mode] { state_->do_set_mode(mode); });
+}
+
+SessionStatus TrainingSession::save() {
+  State& s = *state_;
+  if (!s.config.model) throw CommandRefused("no model file: start with --model FILE");
+  // Shared: if the caller gives up waiting, the command may still run later.
+  auto ticket = std::make_shared<std::uint64_t>(0);
+  s.call([&s, ticket] { *ticket = *s.save_async(); });
+  const ModelSaver::Result result = s.saver->wait(*ticket);
+  if (!result.ok) throw std::runtime_error("saving failed: " + result.error);
+  // Publish the saved count.
+  return s.call([] {});
+}
+
+SessionStatus TrainingSession::load() {
+  return state_->call([this] { state_->do_load(); });
+}
+
+SessionStatus TrainingSession::reset() {
+  return state_->call([this] { state_->do_reset(); });
+}
+
+SessionStatus TrainingSession::move_object(std::string_view object, sim::Vec2 position) {
+  std::string name(object);
+  return state_->call([this, name, position] { state_->do_move(name, position); });
+}
+
+SessionStatus TrainingSession::status() const {
+  std::lock_guard lock(state_->published_mutex);
+  return state_->published_status;
+}
+
+std::shared_ptr<const std::string> TrainingSession::snapshot_json(std::uint64_t* version) const {
+  std::lock_guard lock(state_->published_mutex);
+  if (version) *version = state_->version;
+  return state_->published_snapshot;
+}
+
+std::shared_ptr<const std::string> TrainingSession::world_json() const {
+  std::lock_guard lock(state_->published_mutex);
+  return state_->published_world;
+}
+
+std::uint64_t TrainingSession::wait_for_change(std::uint64_t seen,
+                                               std::chrono::milliseconds timeout) const {
+  std::unique_lock lock(state_->published_mutex);
+  state_->published_changed.wait_for(lock, timeout, [&] {
+    return state_->version != seen || state_->shut_down;
+  });
+  return state_->version;
+}
+
+void TrainingSession::shutdown() {
+  State& s = *state_;
+  std::lock_guard once(s.shutdown_mutex);
+  {
+    std::lock_guard lock(s.published_mutex);
+    if (s.shut_down) return;
+  }
+  {
+    std::lock_guard lock(s.queue_mutex);
+    s.stopping = true;
+  }
+  s.wake.notify_one();
+  s.thread.join();
+  // Commands that raced with the stop were still run by the loop before it returned.
+  s.robot->stop();
+  if (s.saver) {
+    const auto ticket = s.save_async();
+    s.saver->wait(*ticket);
+    s.publish();  // the final save's outcome
+    s.saver.reset();
+  }
+  std::lock_guard lock(s.published_mutex);
+  s.shut_down = true;
+  s.published_changed.notify_all();
+}
+
+bool TrainingSession::is_shut_down() const {
+  std::lock_guard lock(state_->published_mutex);
+  return state_->shut_down;
+}
+
+}  // namespace fido::serve
