@@ -141,7 +141,10 @@
     else if (st.saved_rewards == null) info = 'Model ' + st.model + ': not saved yet.';
     else if (st.saved_rewards === st.rewards) info = 'Model ' + st.model + ': saved at ' + st.saved_rewards + ' rewards.';
     else info = 'Model ' + st.model + ': saved at ' + st.saved_rewards + ' rewards, ' + (st.rewards - st.saved_rewards) + ' since.';
+    // save_error: not in docs/protocol.md yet; shown when a server sends it
+    if (st.save_error) info += ' Last save failed: ' + st.save_error;
     $('model-info').textContent = info;
+    $('model-info').classList.toggle('error-text', !!st.save_error);
     $('save').disabled = st.model == null;
     $('load').disabled = st.model == null;
 
@@ -164,6 +167,7 @@
     worldAt = now;
     from = shown ? { ...shown } : null;
     settleDrops();
+    $('drag-hint').hidden = !(w && (w.target || w.beacon));
     if (!w) return;
     const led = w.led;
     if (led) {
@@ -418,7 +422,7 @@
 
   function drawRobot(p) {
     const [sx, sy] = toScreen(p.x, p.y);
-    const r = Math.max(8, (world.robot.radius || 40) * screen.scale);
+    const r = Math.max(11, (world.robot.radius || 40) * screen.scale);  // legible on a phone
     const led = world.led ? rgbCss(world.led) : '#888';
     const a = -p.heading;  // y flips on screen
     ctx2d.save();

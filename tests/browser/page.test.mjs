@@ -174,7 +174,7 @@ test('the slider sends a graded reward, and "bad" and the keys send -1 and +1', 
   assert.equal(s.last_reward, 1);
 });
 
-test('dragging the target moves it in the world (y up)', async () => {
+test('dragging the target with a mouse and a finger moves it in the world (y up)', async () => {
   await page.click('#stop');  // a still robot cannot reach the target and start a new trial
   await statusWhere('paused', (s) => s.mode === 'paused');
   await page.evaluate(() => window.scrollTo(0, 0));  // clicks scrolled the page; bring the canvas back
@@ -205,6 +205,19 @@ test('dragging the target moves it in the world (y up)', async () => {
     return Math.hypot(w.target.x - want.x, w.target.y - want.y) <= tol ? w : false;
   });
   assert.ok(Math.hypot(w1.target.x - tx, w1.target.y - ty) > 20, 'the target moved');
+
+  // and with a finger: drag it back by touch (pointer events from a touch screen)
+  const at = await page.evaluate(([x, y]) => window.fidoToClient(x, y), [w1.target.x, w1.target.y]);
+  const cdp = await page.context().newCDPSession(page);
+  const touch = (type, x, y) => cdp.send('Input.dispatchTouchEvent', { type, touchPoints: type === 'touchEnd' ? [] : [{ x, y, id: 1 }] });
+  await touch('touchStart', at.x, at.y);
+  for (let i = 1; i <= 10; i++) await touch('touchMove', at.x - (dx * i) / 10, at.y - (dy * i) / 10);
+  await touch('touchEnd');
+  await cdp.detach();
+  await waitFor(`the target to move back by touch to ${JSON.stringify(w0.target)}`, async () => {
+    const w = await worldNow();
+    return Math.hypot(w.target.x - tx, w.target.y - ty) <= tol;
+  });
 });
 
 test('screenshots: phone and desktop', async () => {
