@@ -119,6 +119,14 @@ class ControlSystem final : public Learner {
   std::vector<double> choose_action(std::span<const double> state) override;
   std::vector<double> best_action(std::span<const double> state) const override;
   void reward(double reward, std::span<const double> new_state) override;
+  // Learns from an experience the caller observed instead of one choose_action() returned:
+  // `action` (clamped into the box) taken in `state` earned `reward` and led to `new_state`. The
+  // same learning as reward() (Eq. 3-6, replay, architecture steps; it counts as a reward in
+  // stats()); the pending action, if any, is left as it was. For rewarding an action again (a
+  // person pressing "good" twice) or learning from demonstrations. Throws std::invalid_argument,
+  // changing nothing, for a wrong size or a non-finite or too large value.
+  void learn(std::span<const double> state, std::span<const double> action, double reward,
+             std::span<const double> new_state);
   void reset() override;
   LearnerStats stats() const override;
 

@@ -67,6 +67,8 @@ ControlSystem::Impl::Impl(ControlSystemConfig cfg)
   pending_action = Vector::Zero(dims);
   state_buffer = pending_state;
   next_state_buffer = pending_state;
+  experience_state = pending_state;
+  experience_action = pending_action;
   query_state = pending_state;
   query_action = pending_action;
   refresh_temperature();
@@ -96,6 +98,15 @@ std::vector<double> ControlSystem::Impl::denormalise(const Vector& action) const
 void ControlSystem::Impl::load_state(std::span<const double> state, Vector& into,
                                      const char* what) const {
   util::copy_finite_state("ControlSystem", what, state, config.state_dims, into);
+}
+
+void ControlSystem::Impl::load_action(std::span<const double> action, Vector& into) const {
+  util::copy_finite_state("ControlSystem", "action", action, config.action_dims(), into);
+  for (std::size_t i = 0; i < action.size(); ++i) {
+    const double a = std::clamp(action[i], config.action_min[i], config.action_max[i]);
+    into[static_cast<Eigen::Index>(i)] =
+        static_cast<Scalar>((a - action_centre[i]) / action_half_width[i]);
+  }
 }
 
 std::size_t ControlSystem::Impl::replays_for_uncertainty() const {
@@ -155,23 +166,35 @@ void ControlSystem::reward(double reward, std::span<const double> new_state) {
   }
   util::check_reward("ControlSystem", reward);
   m.load_state(new_state, m.next_state_buffer, "new_state");
-
-  const auto r = static_cast<Scalar>(reward);
-  const double change = m.model.update(m.pending_state, m.pending_action, r, m.next_state_buffer);
-  if (std::isfinite(change)) {  // a skipped update leaves the uncertainty as it was
-    m.uncertainty = change;
-    m.refresh_temperature();
-  }
   m.pending = false;
-  ++m.rewards;
-  if (m.config.experience_replay) {
-    m.replay.push(m.pending_state, m.pending_action, r, m.next_state_buffer);
-    m.replay_experiences();
-  } else if (m.config.architecture_search) {
-    m.replay.push(m.pending_state, m.pending_action, r, m.next_state_buffer);  // J's sample
+  m.learn_from(m.pending_state, m.pending_action, static_cast<Scalar>(reward));
+}
+
+void ControlSystem::learn(std::span<const double> state, std::span<const double> action,
+                          double reward, std::span<const double> new_state) {
+  Impl& m = *impl_;
+  m.load_state(state, m.experience_state, "state");
+  m.load_action(action, m.experience_action);
+  util::check_reward("ControlSystem", reward);
+  m.load_state(new_state, m.next_state_buffer, "new_state");
+  m.learn_from(m.experience_state, m.experience_action, static_cast<Scalar>(reward));
+}
+
+void ControlSystem::Impl::learn_from(const Vector& state, const Vector& action, Scalar r) {
+  const double change = model.update(state, action, r, next_state_buffer);
+  if (std::isfinite(change)) {  // a skipped update leaves the uncertainty as it was
+    uncertainty = change;
+    refresh_temperature();
   }
-  if (m.config.architecture_search && m.rewards % m.config.architecture_interval == 0) {
-    if (m.search.step(m.model, m.replay, m.rng, m.spsa)) ++m.architecture_changes;
+  ++rewards;
+  if (config.experience_replay) {
+    replay.push(state, action, r, next_state_buffer);
+    replay_experiences();
+  } else if (config.architecture_search) {
+    replay.push(state, action, r, next_state_buffer);  // J's sample
+  }
+  if (config.architecture_search && rewards % config.architecture_interval == 0) {
+    if (search.step(model, replay, rng, spsa)) ++architecture_changes;
   }
 }
 

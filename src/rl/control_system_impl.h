@@ -37,6 +37,7 @@ struct ControlSystem::Impl {
   // Scratch ------------------------------------------------------------------------------------
   rl::BoltzmannSelector selector;
   Vector state_buffer, next_state_buffer;
+  Vector experience_state, experience_action;  // learn()'s copies of its arguments
   mutable nn::Network::Workspace query_workspace;
   mutable Vector query_state, query_action;
 
@@ -44,6 +45,11 @@ struct ControlSystem::Impl {
   std::vector<double> denormalise(const Vector& action) const;
   // Copies and checks a state; throws std::invalid_argument without changing anything.
   void load_state(std::span<const double> state, Vector& into, const char* what) const;
+  // Checks an action (size, finite), clamps it into the box and normalises it into `into`.
+  void load_action(std::span<const double> action, Vector& into) const;
+  // One reward's learning (Eq. 3-6, replay, architecture steps) from an experience whose next
+  // state is in next_state_buffer.
+  void learn_from(const Vector& state, const Vector& action, Scalar reward);
   std::size_t replays_for_uncertainty() const;
   void replay_experiences();
 };

@@ -728,3 +728,63 @@ TEST(ControlSystemConfigBounds, RejectsAProductOfWorkCountsThatWouldNeverFinish)
   c.max_wires = 16;
   EXPECT_NO_THROW(c.validate());
 }
+
+// ------------------------------------------------------------------------------------------------
+// learn(): an experience the caller observed
+
+TEST_F(ControlSystemBadCall, LearnRejectsBadExperiences) {
+  const std::vector<double> s = {0.1, 0.2}, a = {0.3}, a2 = {0.3, 0.1}, none;
+  for (double bad : {kNaN, kInf, -kInf}) {
+    expect_rejected([&] { cs_.learn(std::vector<double>{bad, 0.2}, a, 0.5, s); }, "learn(non-finite state)");
+    expect_rejected([&] { cs_.learn(s, std::vector<double>{bad}, 0.5, s); }, "learn(non-finite action)");
+    expect_rejected([&] { cs_.learn(s, a, bad, s); }, "learn(non-finite reward)");
+    expect_rejected([&] { cs_.learn(s, a, 0.5, std::vector<double>{0.0, bad}); }, "learn(non-finite new_state)");
+  }
+  expect_rejected([&] { cs_.learn(none, a, 0.5, s); }, "learn(empty state)");
+  expect_rejected([&] { cs_.learn(s, a2, 0.5, s); }, "learn(2 action values)");
+  expect_rejected([&] { cs_.learn(s, none, 0.5, s); }, "learn(empty action)");
+  expect_rejected([&] { cs_.learn(s, a, 2 * fido::kMaxRewardMagnitude, s); }, "learn(huge reward)");
+}
+
+// learn() on the action choose_action() returned is the same learning as reward(), up to the
+// rounding of the action's trip out of the box's units and back.
+TEST(ControlSystemLearn, LearningTheChosenActionMatchesReward) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    fido::ControlSystem by_reward(small_config(seed)), by_learn(small_config(seed));
+    for (int i = 0; i < 40; ++i) {
+      const std::vector<double> s = {0.1 * (i % 7), 0.3 - 0.05 * (i % 5)};
+      const std::vector<double> next = {s[1], s[0]};
+      const double r = s[0] > s[1] ? 0.5 : -0.5;
+      const auto a = by_reward.choose_action(s);
+      const auto b = by_learn.choose_action(s);
+      ASSERT_EQ(a.size(), b.size());
+      for (std::size_t d = 0; d < a.size(); ++d) ASSERT_NEAR(a[d], b[d], 1e-9) << "step " << i;
+      by_reward.reward(r, next);
+      by_learn.learn(s, b, r, next);
+    }
+    EXPECT_EQ(by_learn.stats().rewards, by_reward.stats().rewards);
+    for (double x : {0.0, 0.3, 0.6}) {
+      const auto a = by_reward.best_action({x, 0.1}), b = by_learn.best_action({x, 0.1});
+      for (std::size_t d = 0; d < a.size(); ++d) EXPECT_NEAR(a[d], b[d], 1e-6) << "seed " << seed;
+    }
+  }
+}
+
+// An action outside the box is learned as the box's nearest action, which is what the robot did.
+TEST(ControlSystemLearn, ActionsOutsideTheBoxAreClamped) {
+  fido::ControlSystem outside(small_config()), edge(small_config());
+  const std::vector<double> s = {0.2, 0.1};
+  const auto& c = outside.config();
+  outside.learn(s, std::vector<double>{c.action_max[0] + 5.0}, 0.5, s);
+  edge.learn(s, std::vector<double>{c.action_max[0]}, 0.5, s);
+  EXPECT_EQ(outside.to_bytes(), edge.to_bytes());
+}
+
+// learn() leaves the pending action: a later reward() still rewards it.
+TEST(ControlSystemLearn, KeepsThePendingAction) {
+  fido::ControlSystem cs(small_config());
+  cs.choose_action({0.2, 0.2});
+  cs.learn(std::vector<double>{0.1, 0.1}, std::vector<double>{cs.config().action_min[0]}, -0.5, std::vector<double>{0.1, 0.1});
+  EXPECT_NO_THROW(cs.reward(0.5, {0.0, 0.0}));
+  EXPECT_EQ(cs.stats().rewards, 2u);
+}
