@@ -140,6 +140,12 @@ struct HttpServer::Impl {
   void routes() {
     const std::size_t threads = config.threads;
     server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+    // SO_REUSEADDR only: the library's default adds SO_REUSEPORT, which would let a second
+    // process bind the same port and take over some of the robot's connections.
+    server.set_socket_options([](socket_t sock) {
+      int yes = 1;
+      setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    });
     server.set_payload_max_length(kMaxReadBytes);
     server.set_keep_alive_max_count(1000);
     server.set_read_timeout(10, 0);

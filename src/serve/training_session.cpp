@@ -143,6 +143,8 @@ struct TrainingSession::State {
           state = robot->sense();
           action = learner.choose_action(state);
           robot->act(action);
+          rewarded_state = state;
+          rewarded_action = action;
           has_pending_action = true;
           holding = false;
           ++actions;
@@ -172,8 +174,10 @@ struct TrainingSession::State {
     world_changed = true;
   }
 
+  // The reward applies to the last action taken before it arrived; a second reward before the
+  // next action applies to the same one again.
   void apply_reward(double r) {
-    learner.reward(r, robot->sense());
+    learner.learn(rewarded_state, rewarded_action, r, robot->sense());
     actions_since_reward = 0;
     last_reward = r;
     if (config.autosave_every != 0 && learner.stats().rewards % config.autosave_every == 0) {
@@ -358,6 +362,7 @@ struct TrainingSession::State {
   std::optional<std::string> save_error;
   std::optional<std::uint64_t> saved_rewards;
   std::vector<double> state, action;
+  std::vector<double> rewarded_state, rewarded_action;  // the last train action and its state
 
   // The command queue.
   std::mutex queue_mutex;

@@ -1,0 +1,390 @@
+// The training session without HTTP: modes, the reward rule, saving and resuming, failures, and
+// the serialisation of commands from many threads.
+#include "fido/serve/training_session.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <thread>
+#include <vector>
+
+#include "fido/control_system.h"
+#include "fido/errors.h"
+#include "fido/serve/sim_robot.h"
+#include "serve/scripted_robot.h"
+
+namespace fido::serve {
+namespace {
+
+using testing::RobotLog;
+using testing::ScriptedRobot;
+namespace fs = std::filesystem;
+
+// Polls `done` until it holds or two seconds pass.
+bool eventually(const std::function<bool()>& done) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (done()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return done();
+}
+
+class TempDir {
+ public:
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = fs::temp_directory_path() /
+            ("fido_session_test_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  fs::path operator/(const char* name) const { return path_ / name; }
+
+ private:
+  fs::path path_;
+};
+
+SessionConfig fast(Mode mode = Mode::train) {
+  SessionConfig c;
+  c.rate_hz = 500;
+  c.initial_mode = mode;
+  c.seed = 3;
+  return c;
+}
+
+// A session whose clock never ticks again after the first step: commands alone move it.
+SessionConfig frozen(Mode mode) {
+  SessionConfig c = fast(mode);
+  c.rate_hz = 0.001;
+  return c;
+}
+
+TEST(TrainingSession, TrainModeWaitsForARewardAfterEachBatchOfActions) {
+  RobotLog log;
+  SessionConfig c = fast();
+  c.actions_per_reward = 3;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), c);
+  ASSERT_TRUE(eventually([&] { return session.status().waiting_for_reward; }));
+  EXPECT_EQ(log.acts, 3u);
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));  // 15 ticks: still holding
+  EXPECT_EQ(log.acts, 3u);
+  EXPECT_GE(log.stops, 1u);
+  const SessionStatus after = session.reward(0.5);
+  EXPECT_EQ(after.rewards, 1u);
+  EXPECT_EQ(after.last_reward, 0.5);
+  ASSERT_TRUE(eventually([&] { return log.acts == 6u && session.status().waiting_for_reward; }));
+}
+
+TEST(TrainingSession, EveryRewardCountsEvenBeforeTheNextAction) {
+  RobotLog log;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), fast());
+  ASSERT_TRUE(eventually([&] { return session.status().waiting_for_reward; }));
+  // Rewards faster than the robot acts apply to the last action again.
+  for (int i = 0; i < 5; ++i) session.reward(i % 2 ? 1.0 : -1.0);
+  EXPECT_EQ(session.status().rewards, 5u);
+}
+
+TEST(TrainingSession, BadRewardsChangeNothing) {
+  RobotLog log;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), fast());
+  ASSERT_TRUE(eventually([&] { return session.status().waiting_for_reward; }));
+  for (double bad : {1.0000001, -1.5, 2.0, std::nan(""), HUGE_VAL, -HUGE_VAL}) {
+    EXPECT_THROW(session.reward(bad), std::invalid_argument) << bad;
+  }
+  EXPECT_EQ(session.status().rewards, 0u);
+  EXPECT_FALSE(session.status().last_reward.has_value());
+  EXPECT_EQ(session.reward(1.0).rewards, 1u);
+  EXPECT_EQ(session.reward(-1.0).rewards, 2u);
+}
+
+TEST(TrainingSession, RewardsAreRefusedOutsideTrainModeAndBeforeAFirstAction) {
+  RobotLog log;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), frozen(Mode::paused));
+  EXPECT_THROW(session.reward(0.5), CommandRefused);  // paused
+  session.set_mode(Mode::run);
+  EXPECT_THROW(session.reward(0.5), CommandRefused);  // run
+  session.set_mode(Mode::train);
+  // The clock is frozen: no train action has been taken since the switch.
+  EXPECT_THROW(session.reward(0.5), CommandRefused);
+  EXPECT_EQ(session.status().rewards, 0u);
+}
+
+TEST(TrainingSession, RunModeActsGreedilyWithoutLearning) {
+  RobotLog log;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), fast(Mode::run));
+  ASSERT_TRUE(eventually([&] { return log.acts >= 20u; }));
+  const SessionStatus s = session.status();
+  EXPECT_EQ(s.rewards, 0u);
+  EXPECT_FALSE(s.waiting_for_reward);
+  EXPECT_EQ(s.mode, Mode::run);
+}
+
+TEST(TrainingSession, PausedStopsTheRobotAtOnce) {
+  RobotLog log;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), fast(Mode::run));
+  ASSERT_TRUE(eventually([&] { return log.acts >= 5u; }));
+  const std::size_t stops = log.stops;
+  session.set_mode(Mode::paused);
+  EXPECT_GT(log.stops, stops);
+  const std::size_t acts = log.acts;
+  std::this_thread::sleep_for(std::chrono::milliseconds(40));  // 20 ticks
+  EXPECT_EQ(log.acts, acts);
+}
+
+TEST(TrainingSession, ARobotFailurePausesAndIsReported) {
+  RobotLog log;
+  log.fail_at_act = 4;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), fast(Mode::run));
+  ASSERT_TRUE(eventually([&] { return session.status().fault.has_value(); }));
+  const SessionStatus s = session.status();
+  EXPECT_EQ(s.mode, Mode::paused);
+  EXPECT_NE(s.fault->find("motor driver fault"), std::string::npos) << *s.fault;
+  EXPECT_GE(log.stops, 1u);
+  // Switching back on clears the fault (and, while it persists, fails again).
+  log.fail_at_act = 0;
+  EXPECT_FALSE(session.set_mode(Mode::run).fault.has_value());
+  const std::size_t acts = log.acts;
+  ASSERT_TRUE(eventually([&] { return log.acts > acts + 3; }));
+}
+
+TEST(TrainingSession, ASensorFailureDuringARewardPausesAndRefusesIt) {
+  RobotLog log;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), fast());
+  ASSERT_TRUE(eventually([&] { return session.status().waiting_for_reward; }));
+  log.fail_sense = true;
+  EXPECT_THROW(session.reward(0.5), CommandRefused);
+  const SessionStatus s = session.status();
+  EXPECT_EQ(s.rewards, 0u);
+  EXPECT_EQ(s.mode, Mode::paused);
+  ASSERT_TRUE(s.fault.has_value());
+}
+
+TEST(TrainingSession, AutorewardTrainsHandsFree) {
+  RobotLog log;
+  SessionConfig c = fast();
+  c.autoreward = true;
+  c.actions_per_reward = 2;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log, /*has_taskmaster=*/true), c);
+  ASSERT_TRUE(eventually([&] { return session.status().rewards >= 10u; }));
+  EXPECT_FALSE(session.status().waiting_for_reward);
+  EXPECT_GE(log.acts, 2 * session.status().rewards);
+}
+
+TEST(TrainingSession, AutorewardNeedsATaskmaster) {
+  RobotLog log;
+  SessionConfig c = fast();
+  c.autoreward = true;
+  EXPECT_THROW(TrainingSession(std::make_unique<ScriptedRobot>(log), c), std::invalid_argument);
+}
+
+TEST(TrainingSession, BadConfigsAreRefused) {
+  RobotLog log;
+  for (double rate : {0.0, -1.0, 1001.0, std::nan("")}) {
+    SessionConfig c = fast();
+    c.rate_hz = rate;
+    EXPECT_THROW(TrainingSession(std::make_unique<ScriptedRobot>(log), c), std::invalid_argument);
+  }
+  for (std::size_t k : {std::size_t{0}, std::size_t{1001}}) {
+    SessionConfig c = fast();
+    c.actions_per_reward = k;
+    EXPECT_THROW(TrainingSession(std::make_unique<ScriptedRobot>(log), c), std::invalid_argument);
+  }
+  EXPECT_THROW(TrainingSession(nullptr, fast()), std::invalid_argument);
+}
+
+TEST(TrainingSession, CommandsFromManyThreadsAreAllApplied) {
+  RobotLog log;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), fast());
+  ASSERT_TRUE(eventually([&] { return session.status().actions >= 1u; }));
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 8; ++t) {
+    threads.emplace_back([&session, t] {
+      for (int i = 0; i < 25; ++i) session.reward((t + i) % 2 ? 0.25 : -0.25);
+    });
+  }
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(session.status().rewards, 200u);
+}
+
+// --- Saving and resuming ---------------------------------------------------------------------
+
+TEST(TrainingSessionModel, AutosavesEveryNRewardsAndResumesAfterARestart) {
+  TempDir dir;
+  const fs::path model = dir / "robot.fido";
+  RobotLog log;
+  SessionConfig c = fast();
+  c.model = model;
+  c.autosave_every = 4;
+  {
+    TrainingSession session(std::make_unique<ScriptedRobot>(log), c);
+    ASSERT_TRUE(eventually([&] { return session.status().actions >= 1u; }));
+    for (int i = 0; i < 4; ++i) session.reward(0.5);
+    ASSERT_TRUE(eventually([&] { return fs::exists(model); }));
+    EXPECT_EQ(ControlSystem::load(model).stats().rewards, 4u);
+    ASSERT_TRUE(eventually([&] {
+      session.status();
+      return session.save().saved_rewards == std::optional<std::uint64_t>(4);
+    }));
+    for (int i = 0; i < 3; ++i) session.reward(-0.5);
+  }  // shutdown saves: 7 rewards
+  EXPECT_EQ(ControlSystem::load(model).stats().rewards, 7u);
+  TrainingSession resumed(std::make_unique<ScriptedRobot>(log), c);
+  EXPECT_EQ(resumed.status().rewards, 7u);
+  EXPECT_EQ(resumed.status().saved_rewards, std::optional<std::uint64_t>(7));
+}
+
+TEST(TrainingSessionModel, ModeChangesSave) {
+  TempDir dir;
+  const fs::path model = dir / "robot.fido";
+  RobotLog log;
+  SessionConfig c = fast();
+  c.model = model;
+  c.autosave_every = 0;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), c);
+  ASSERT_TRUE(eventually([&] { return session.status().actions >= 1u; }));
+  session.reward(0.5);
+  session.reward(0.5);
+  session.set_mode(Mode::run);
+  ASSERT_TRUE(eventually([&] { return fs::exists(model); }));
+  ASSERT_TRUE(eventually([&] { return ControlSystem::load(model).stats().rewards == 2u; }));
+}
+
+TEST(TrainingSessionModel, SaveAndLoadNeedAModelFile) {
+  RobotLog log;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), fast());
+  EXPECT_THROW(session.save(), CommandRefused);
+  EXPECT_THROW(session.load(), CommandRefused);
+}
+
+TEST(TrainingSessionModel, LoadingABadFileKeepsTheRunningModel) {
+  TempDir dir;
+  const fs::path model = dir / "robot.fido";
+  RobotLog log;
+  SessionConfig c = fast();
+  c.model = model;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), c);
+  ASSERT_TRUE(eventually([&] { return session.status().actions >= 1u; }));
+  session.reward(0.5);
+  session.save();
+  { std::ofstream(model, std::ios::binary | std::ios::trunc) << "not a model"; }
+  EXPECT_THROW(session.load(), CommandRefused);
+  EXPECT_EQ(session.status().rewards, 1u);
+  EXPECT_EQ(session.reward(0.5).rewards, 2u);
+}
+
+TEST(TrainingSessionModel, LoadGoesBackToTheSavedModel) {
+  TempDir dir;
+  RobotLog log;
+  SessionConfig c = fast();
+  c.model = dir / "robot.fido";
+  c.autosave_every = 0;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), c);
+  ASSERT_TRUE(eventually([&] { return session.status().actions >= 1u; }));
+  session.reward(0.5);
+  session.save();
+  session.reward(0.5);
+  session.reward(0.5);
+  EXPECT_EQ(session.load().rewards, 1u);
+}
+
+TEST(TrainingSessionModel, ABadModelFileAtStartIsAnError) {
+  TempDir dir;
+  const fs::path model = dir / "robot.fido";
+  { std::ofstream(model, std::ios::binary) << "garbage"; }
+  RobotLog log;
+  SessionConfig c = fast();
+  c.model = model;
+  EXPECT_THROW(TrainingSession(std::make_unique<ScriptedRobot>(log), c), ModelError);
+}
+
+TEST(TrainingSessionModel, AModelForAnotherRobotIsRefused) {
+  TempDir dir;
+  const fs::path model = dir / "robot.fido";
+  ControlSystemConfig other;
+  other.state_dims = 3;  // the scripted robot has 2 sensors
+  other.action_min = {-1.0};
+  other.action_max = {1.0};
+  ControlSystem(other).save(model);
+  RobotLog log;
+  SessionConfig c = fast();
+  c.model = model;
+  EXPECT_THROW(TrainingSession(std::make_unique<ScriptedRobot>(log), c), std::invalid_argument);
+}
+
+TEST(TrainingSessionModel, ResetForgetsAndRestartsTheRobot) {
+  RobotLog log;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), fast());
+  ASSERT_TRUE(eventually([&] { return session.status().actions >= 1u; }));
+  session.reward(0.5);
+  const SessionStatus s = session.reset();
+  EXPECT_EQ(s.rewards, 0u);
+  EXPECT_FALSE(s.last_reward.has_value());
+  EXPECT_EQ(log.restarts, 1u);
+}
+
+TEST(TrainingSession, CommandsAfterShutdownThrow) {
+  RobotLog log;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), fast());
+  session.shutdown();
+  session.shutdown();  // idempotent
+  EXPECT_TRUE(session.is_shut_down());
+  EXPECT_THROW(session.reward(0.5), std::runtime_error);
+  EXPECT_THROW(session.set_mode(Mode::run), std::runtime_error);
+}
+
+// --- The simulated robot ---------------------------------------------------------------------
+
+TEST(TrainingSessionSim, TheTargetCanBeDraggedAndTheSnapshotShowsIt) {
+  TrainingSession session(std::make_unique<SimRobot>("drive", 1), frozen(Mode::paused));
+  session.move_object("target", {123.0, -45.0});
+  const auto world = session.world_json();
+  ASSERT_TRUE(world);
+  EXPECT_NE(world->find("\"target\":{\"radius\":60.0,\"x\":123.0,\"y\":-45.0}"), std::string::npos)
+      << *world;
+  EXPECT_THROW(session.move_object("ball", {0.0, 0.0}), CommandRefused);
+  EXPECT_THROW(session.move_object("target", {std::nan(""), 0.0}), std::invalid_argument);
+  std::uint64_t version = 0;
+  const auto doc = session.snapshot_json(&version);
+  EXPECT_EQ(doc->rfind("{\"status\":", 0), 0u);
+  EXPECT_NE(doc->find("\"world\":{"), std::string::npos);
+  EXPECT_GT(version, 0u);
+}
+
+TEST(TrainingSessionSim, TheLineTaskHasNoTargetToDrag) {
+  TrainingSession session(std::make_unique<SimRobot>("line", 1), frozen(Mode::paused));
+  EXPECT_THROW(session.move_object("target", {1.0, 1.0}), CommandRefused);
+}
+
+TEST(TrainingSessionSim, OtherRobotsHaveNoWorld) {
+  RobotLog log;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), frozen(Mode::paused));
+  EXPECT_EQ(session.world_json(), nullptr);
+  EXPECT_THROW(session.move_object("target", {1.0, 1.0}), CommandRefused);
+}
+
+TEST(TrainingSessionSim, UnknownTasksAreRefused) {
+  EXPECT_THROW(SimRobot("juggle", 1), std::invalid_argument);
+}
+
+TEST(TrainingSessionSim, WaitForChangeWakesOnAChange) {
+  TrainingSession session(std::make_unique<SimRobot>("float", 1), frozen(Mode::paused));
+  std::uint64_t seen = 0;
+  session.snapshot_json(&seen);
+  std::thread mover([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    session.move_object("beacon", {10.0, 10.0});
+  });
+  const std::uint64_t now = session.wait_for_change(seen, std::chrono::seconds(5));
+  mover.join();
+  EXPECT_GT(now, seen);
+}
+
+}  // namespace
+}  // namespace fido::serve
