@@ -107,6 +107,8 @@
 
   // ---------------------------------------------------------------- status → DOM
   const fmt = (x, digits = 2) => (typeof x === 'number' && isFinite(x) ? x.toFixed(digits) : '—');
+  // Small positive values (uncertainty late in training) keep three significant digits.
+  const fmtSig = (x) => (typeof x !== 'number' || !isFinite(x) ? '—' : x !== 0 && Math.abs(x) < 0.01 ? x.toExponential(2) : x.toFixed(3));
   const signed = (x) => (x > 0 ? '+' : x < 0 ? '−' : '') + Math.abs(x).toFixed(2);
 
   function applyStatus(st) {
@@ -173,7 +175,8 @@
     if (led) {
       const css = rgbCss(led);
       $('led').style.background = css;
-      $('led').style.boxShadow = '0 0 14px 4px ' + css;
+      const glow = Math.max(led.r, led.g, led.b);  // a dark LED does not glow
+      $('led').style.boxShadow = glow > 0.05 ? '0 0 ' + Math.round(4 + 12 * glow) + 'px ' + Math.round(4 * glow) + 'px ' + css : 'none';
       $('led-text').textContent = fmt(led.r) + ' ' + fmt(led.g) + ' ' + fmt(led.b);
     }
     const bz = w.buzzer;
@@ -437,14 +440,21 @@
     ctx2d.strokeStyle = '#111';
     ctx2d.lineWidth = 3;
     ctx2d.beginPath(); ctx2d.arc(0, 0, r, 0, 2 * Math.PI); ctx2d.fill(); ctx2d.stroke();
-    // heading: a nose
-    ctx2d.fillStyle = '#111';
-    ctx2d.beginPath();
-    ctx2d.moveTo(r + 10, 0); ctx2d.lineTo(r * 0.35, -r * 0.45); ctx2d.lineTo(r * 0.35, r * 0.45); ctx2d.closePath();
-    ctx2d.fill();
+    // an inner ring keeps a dark body visible against the dark outline
     ctx2d.strokeStyle = '#fff';
+    ctx2d.lineWidth = 1.5;
+    ctx2d.beginPath(); ctx2d.arc(0, 0, Math.max(1, r - 3), 0, 2 * Math.PI); ctx2d.stroke();
+    // heading: an orange nose out in front, and a line from the centre
+    ctx2d.fillStyle = '#ff8c00';
+    ctx2d.strokeStyle = '#111';
     ctx2d.lineWidth = 2;
-    ctx2d.beginPath(); ctx2d.moveTo(0, 0); ctx2d.lineTo(r * 0.8, 0); ctx2d.stroke();
+    ctx2d.beginPath();
+    ctx2d.moveTo(r + 12, 0); ctx2d.lineTo(r * 0.55, -r * 0.55); ctx2d.lineTo(r * 0.55, r * 0.55); ctx2d.closePath();
+    ctx2d.fill(); ctx2d.stroke();
+    const lum = world.led ? 0.3 * world.led.r + 0.59 * world.led.g + 0.11 * world.led.b : 0.5;
+    ctx2d.strokeStyle = lum < 0.5 ? '#fff' : '#111';
+    ctx2d.lineWidth = 2.5;
+    ctx2d.beginPath(); ctx2d.moveTo(0, 0); ctx2d.lineTo(r * 0.7, 0); ctx2d.stroke();
     ctx2d.restore();
     // buzzing: rings when the volume is up
     const bz = world.buzzer;
@@ -579,10 +589,17 @@
         while (s.length && s[0][0] < now - WINDOW_MS) s.shift();
       }
       $('v-reward').textContent = st.last_reward == null ? '—' : signed(st.last_reward);
-      $('v-uncertainty').textContent = fmt(st.uncertainty, 3);
-      $('v-temperature').textContent = fmt(st.temperature, 3);
+      $('v-uncertainty').textContent = fmtSig(st.uncertainty);
+      $('v-temperature').textContent = fmtSig(st.temperature);
     },
   };
+
+  // The x-axis spans the charts' history: at least 20 s, at most WINDOW_MS.
+  function chartSpan(now) {
+    let oldest = now;
+    for (const s of [charts.reward, charts.uncertainty, charts.temperature]) if (s.length) oldest = Math.min(oldest, s[0][0]);
+    return Math.max(20000, Math.min(WINDOW_MS, now - oldest));
+  }
 
   function drawChart(id, series, opts) {
     const c = $(id);
@@ -592,6 +609,7 @@
     g.setTransform(dpr, 0, 0, dpr, 0, 0);
     g.clearRect(0, 0, w, h);
     const now = Date.now();
+    const span = chartSpan(now);
     const pad = 6;
     let lo = opts.min, hi = opts.max;
     if (lo == null || hi == null) {
@@ -600,12 +618,14 @@
       if (!isFinite(mn)) { mn = 0; mx = 1; }
       lo = Math.min(0, mn); hi = mx > lo ? mx * 1.1 : lo + 1;
     }
-    const X = (t) => pad + (w - 2 * pad) * (1 - (now - t) / WINDOW_MS);
+    const X = (t) => pad + (w - 2 * pad) * (1 - (now - t) / span);
     const Y = (v) => h - pad - (h - 2 * pad) * (v - lo) / (hi - lo);
     g.strokeStyle = '#d0d0ca'; g.lineWidth = 1;
     g.beginPath(); g.moveTo(0, Math.round(Y(0)) + 0.5); g.lineTo(w, Math.round(Y(0)) + 0.5); g.stroke();
     g.fillStyle = '#4a4a4a'; g.font = '11px system-ui, sans-serif'; g.textAlign = 'left';
     g.fillText(hi.toPrecision(2), 3, 11);
+    g.textAlign = 'right';
+    g.fillText('last ' + Math.round(span / 1000) + ' s', w - 4, 11);
     if (opts.dots) {
       for (const [t, v] of series) {
         const x = X(t), y = Y(v);
