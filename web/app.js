@@ -65,6 +65,8 @@
     unauthorized = true;
     setConn('unauthorized');
     $('unauthorized').hidden = false;
+    document.body.classList.add('unauthorized');
+    for (const b of document.querySelectorAll('main button, main input, #stop')) b.disabled = true;
     if (source) { source.close(); source = null; }
     clearTimeout(retryTimer);
   }
@@ -400,7 +402,7 @@
     ctx2d.setLineDash([]);
     ctx2d.fillStyle = '#0a7d22';
     ctx2d.beginPath(); ctx2d.arc(sx, sy, 6, 0, 2 * Math.PI); ctx2d.fill();
-    label('target', sx, sy - r - 6, '#0a7d22');
+    label('target', sx, sy - Math.max(r, 28) - 6, '#0a7d22');  // clear of the beacon's waves
   }
 
   function drawBeacon() {

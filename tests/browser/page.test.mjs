@@ -221,9 +221,12 @@ test('dragging the target with a mouse and a finger moves it in the world (y up)
 });
 
 test('screenshots: phone and desktop', async () => {
+  await page.click('#mode-run');  // the greedy policy drives on: a trail to show
+  await statusWhere('run', (s) => s.mode === 'run');
+  await sleep(2000);
   await page.click('#mode-train');
-  await statusWhere('train', (s) => s.mode === 'train');
-  await sleep(1500);  // a few actions, so the trail and the charts show something
+  await statusWhere('waiting for reward', (s) => s.mode === 'train' && s.waiting_for_reward);
+  await sleep(300);
   await page.evaluate(() => window.scrollTo(0, 0));
   await page.screenshot({ path: path.join(artifacts, 'training-page-phone.png') });
   await page.screenshot({ path: path.join(artifacts, 'training-page-phone-full.png'), fullPage: true });
@@ -263,6 +266,7 @@ test('a wrong or missing token gets 401 and the page says unauthorized', async (
   await seen401;
   await p.waitForFunction(() => document.getElementById('conn').textContent === 'unauthorized', null, { timeout: 5000 });
   assert.equal(await p.isVisible('#unauthorized'), true);
+  assert.equal(await p.isDisabled('#good'), true, 'no controls without a valid token');
   await p.screenshot({ path: path.join(artifacts, 'unauthorized-phone.png') });
   await ctx.close();
 });
