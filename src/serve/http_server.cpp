@@ -1,6 +1,9 @@
 #include "fido/serve/http_server.h"
 
 #include <httplib.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <sys/socket.h>
 
 #include <atomic>
 #include <chrono>
@@ -142,9 +145,14 @@ struct HttpServer::Impl {
     server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
     // SO_REUSEADDR only: the library's default adds SO_REUSEPORT, which would let a second
     // process bind the same port and take over some of the robot's connections.
-    server.set_socket_options([](socket_t sock) {
+    // The socket is remembered so that its listen backlog can be raised after the bind.
+    server.set_socket_options([this](socket_t sock) {
       int yes = 1;
       setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+      // Accepted sockets inherit it: a response written in pieces is not held back by Nagle's
+      // algorithm waiting for the client's delayed ACK (40 ms per keep-alive request, measured).
+      setsockopt(sock, IPPROTO_TCP, TCP_NODELAY, &yes, sizeof yes);
+      listen_socket = sock;
     });
     server.set_payload_max_length(kMaxReadBytes);
     server.set_keep_alive_max_count(1000);
@@ -296,6 +304,7 @@ struct HttpServer::Impl {
   ServerConfig config;
   httplib::Server server;
   int bound_port = -1;
+  socket_t listen_socket = -1;
   std::atomic<std::size_t> open_streams{0};
   std::atomic<bool> stopping{false};
   std::thread thread;
@@ -316,6 +325,10 @@ HttpServer::HttpServer(TrainingSession& session, ServerConfig config) {
     throw std::runtime_error("cannot listen on " + c.host + ":" + std::to_string(c.port) +
                              " (in use, or not an address of this machine)");
   }
+  // The library listens with a backlog of 5: when many pages connect at once, the kernel drops
+  // the excess connection attempts and each one retries a full second later (measured: p99
+  // reward round trip 1 s with 50 clients). Listening again on the socket raises the backlog.
+  if (impl_->listen_socket >= 0) ::listen(impl_->listen_socket, SOMAXCONN);
 }
 
 HttpServer::~HttpServer() { stop(); }

@@ -5,3 +5,23 @@ target_link_libraries(serve_training_session_test PRIVATE fido::serve)
 fido_test(serve_http_api_test http_api_test.cpp)
 target_link_libraries(serve_http_api_test PRIVATE fido::serve nlohmann_json::nlohmann_json
                       PkgConfig::HTTPLIB)
+
+# The program itself, as a child process.
+if(TARGET fido_cli)
+  fido_test(serve_program_test serve_program_test.cpp)
+  target_link_libraries(serve_program_test PRIVATE nlohmann_json::nlohmann_json PkgConfig::HTTPLIB)
+  add_dependencies(serve_program_test fido_cli)
+  target_compile_definitions(serve_program_test PRIVATE FIDO_CLI_PATH="$<TARGET_FILE:fido_cli>")
+endif()
+
+# The load test measures latency, so it runs alone (RUN_SERIAL) and not under the sanitizers.
+add_executable(serve_load_test load_test.cpp)
+target_link_libraries(serve_load_test PRIVATE fido::serve PkgConfig::HTTPLIB GTest::gtest
+                      GTest::gtest_main)
+target_include_directories(serve_load_test PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
+fido_set_warnings(serve_load_test)
+add_test(NAME serve_load_test COMMAND serve_load_test)
+set_tests_properties(serve_load_test PROPERTIES LABELS load RUN_SERIAL TRUE TIMEOUT 120)
+
+fido_test(serve_human_training_test human_training_test.cpp LABELS learning)
+target_link_libraries(serve_human_training_test PRIVATE fido::sim)

@@ -1,0 +1,160 @@
+// The `fido serve` program as a user runs it: the start-up line, saving on SIGTERM and SIGINT,
+// resuming after a restart, and bad options.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "fido/control_system.h"
+#include "serve/server_process.h"
+
+// Last: httplib.h brings in <resolv.h>, whose `_res` macro breaks Eigen's headers.
+#include <httplib.h>
+
+namespace fido::serve {
+namespace {
+
+using nlohmann::json;
+using testing::ServerProcess;
+namespace fs = std::filesystem;
+
+const std::string kBinary = FIDO_CLI_PATH;
+
+class ServeProgram : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("fido_serve_program_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::vector<std::string> args(std::vector<std::string> extra = {}) const {
+    std::vector<std::string> a = {"--port", "0", "--no-qr", "--rate", "100",
+                                  "--model", (dir_ / "robot.fido").string()};
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  }
+  static httplib::Client client(const ServerProcess& p) {
+    httplib::Client c("127.0.0.1", p.port());
+    c.set_bearer_token_auth(p.token().c_str());
+    return c;
+  }
+  // Posts `n` rewards, waiting for the robot's first action first.
+  static void reward(const ServerProcess& p, int n) {
+    httplib::Client c = client(p);
+    for (int i = 0; i < n; ++i) {
+      for (int tries = 0;; ++tries) {
+        auto r = c.Post("/api/reward", R"({"reward": 0.5})", "application/json");
+        ASSERT_TRUE(r);
+        if (r->status == 200) break;
+        ASSERT_EQ(r->status, 409) << r->body;  // no action yet
+        ASSERT_LT(tries, 200);
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+    }
+  }
+  fs::path model() const { return dir_ / "robot.fido"; }
+
+  fs::path dir_;
+};
+
+TEST_F(ServeProgram, PrintsItsUrlWithARandomTokenAndListensOnLoopback) {
+  ServerProcess p(kBinary, args(), dir_);
+  ASSERT_TRUE(p.wait_until_listening()) << p.out() << p.err();
+  EXPECT_EQ(p.token().size(), 32u);
+  EXPECT_NE(p.out().find("http://127.0.0.1:"), std::string::npos) << p.out();
+  httplib::Client c = client(p);
+  auto r = c.Get("/api/status");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  p.signal(SIGTERM);
+  EXPECT_EQ(p.wait_for_exit(std::chrono::seconds(10)), 0) << p.err();
+}
+
+TEST_F(ServeProgram, SigtermSavesAndARestartResumes) {
+  {
+    ServerProcess p(kBinary, args({"--token", "first-token-0123456789"}), dir_);
+    ASSERT_TRUE(p.wait_until_listening()) << p.out() << p.err();
+    EXPECT_EQ(p.token(), "first-token-0123456789");
+    reward(p, 7);
+    p.signal(SIGTERM);
+    ASSERT_EQ(p.wait_for_exit(std::chrono::seconds(10)), 0) << p.err();
+    EXPECT_NE(p.out().find("saved"), std::string::npos) << p.out();
+  }
+  EXPECT_EQ(ControlSystem::load(model()).stats().rewards, 7u);
+  ServerProcess again(kBinary, args(), dir_);
+  ASSERT_TRUE(again.wait_until_listening()) << again.out() << again.err();
+  EXPECT_NE(again.out().find("7 rewards so far"), std::string::npos) << again.out();
+  auto status = json::parse(client(again).Get("/api/status")->body);
+  EXPECT_EQ(status["rewards"], 7);
+  reward(again, 2);
+  again.signal(SIGINT);
+  ASSERT_EQ(again.wait_for_exit(std::chrono::seconds(10)), 0) << again.err();
+  EXPECT_EQ(ControlSystem::load(model()).stats().rewards, 9u);
+}
+
+TEST_F(ServeProgram, AutosavesWhileRunning) {
+  ServerProcess p(kBinary, args({"--autosave", "3"}), dir_);
+  ASSERT_TRUE(p.wait_until_listening()) << p.out() << p.err();
+  reward(p, 3);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (!fs::exists(model()) && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(fs::exists(model()));
+  EXPECT_EQ(ControlSystem::load(model()).stats().rewards, 3u);
+}
+
+TEST_F(ServeProgram, TheTokenCanComeFromTheEnvironment) {
+  ::setenv("FIDO_TOKEN", "env-token-0123456789abc", 1);
+  ServerProcess p(kBinary, args(), dir_);
+  ::unsetenv("FIDO_TOKEN");
+  ASSERT_TRUE(p.wait_until_listening()) << p.out() << p.err();
+  EXPECT_EQ(p.token(), "env-token-0123456789abc");
+}
+
+TEST_F(ServeProgram, ABadModelFileFailsAtStart) {
+  { std::ofstream(model()) << "not a model"; }
+  ServerProcess p(kBinary, args(), dir_);
+  EXPECT_EQ(p.wait_for_exit(std::chrono::seconds(10)), 1);
+  EXPECT_NE(p.err().find("robot.fido"), std::string::npos) << p.err();
+}
+
+TEST_F(ServeProgram, BadOptionsExit2WithOneLine) {
+  for (const std::vector<std::string>& bad :
+       std::vector<std::vector<std::string>>{{"--port", "70000"},
+                                             {"--port", "-1"},
+                                             {"--task", "juggle"},
+                                             {"--token", "short"},
+                                             {"--rate", "0"},
+                                             {"--actions-per-reward", "0"},
+                                             {"--mode", "fly"},
+                                             {"--robot", "mars-rover"},
+                                             {"--bogus"}}) {
+    ServerProcess p(kBinary, args(bad), dir_);
+    EXPECT_EQ(p.wait_for_exit(std::chrono::seconds(10)), 2) << bad[0];
+    const std::string err = p.err();
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << bad[0] << ": " << err;
+    EXPECT_TRUE(p.out().empty()) << bad[0] << ": " << p.out();
+  }
+}
+
+TEST_F(ServeProgram, ABusyPortFailsWithExit1) {
+  ServerProcess first(kBinary, args(), dir_ );
+  ASSERT_TRUE(first.wait_until_listening()) << first.err();
+  const fs::path other = dir_ / "other";
+  fs::create_directories(other);
+  ServerProcess second(kBinary, {"--port", std::to_string(first.port()), "--no-qr"}, other);
+  EXPECT_EQ(second.wait_for_exit(std::chrono::seconds(10)), 1);
+  EXPECT_NE(second.err().find("cannot listen"), std::string::npos) << second.err();
+}
+
+}  // namespace
+}  // namespace fido::serve
