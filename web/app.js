@@ -779,6 +779,9 @@
     if (act) { ev.preventDefault(); act(); }
   });
 
+  // Space is STOP everywhere: it must not also press the focused button when the key comes up.
+  document.addEventListener('keyup', (ev) => { if (ev.key === ' ') ev.preventDefault(); });
+
   // ---------------------------------------------------------------- start
   async function start() {
     setConn('connecting');

@@ -114,8 +114,11 @@ test('mode buttons and keys switch train / run / paused, STOP pauses', async () 
   await modeIs('paused');
   await page.keyboard.press('r');
   await modeIs('run');
-  await page.keyboard.press(' ');  // space = stop
+  await page.focus('#mode-run');
+  await page.keyboard.press(' ');  // space = stop, even on a focused "Run" button
   await modeIs('paused');
+  await sleep(400);
+  assert.equal((await status()).mode, 'paused', 'space did not also press the focused button');
 
   await page.click('#mode-run');
   await modeIs('run');

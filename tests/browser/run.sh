@@ -39,7 +39,9 @@ for attempt in 1 2 3; do
   up=""
   for _ in $(seq 100); do
     if ! kill -0 "$server_pid" 2>/dev/null; then break; fi
-    if curl -fsS -o /dev/null -H "Authorization: Bearer $token" "http://127.0.0.1:$port/api/status"; then
+    if FIDO_PROBE="http://127.0.0.1:$port/api/status" FIDO_TOKEN="$token" node -e '
+        fetch(process.env.FIDO_PROBE, { headers: { Authorization: "Bearer " + process.env.FIDO_TOKEN } })
+          .then((r) => process.exit(r.ok ? 0 : 1), () => process.exit(1))' 2>/dev/null; then
       up=1; break
     fi
     sleep 0.1
