@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Sets everything up on a fresh Debian 12 machine (as root) and runs the main job.
-#   1. installs the Debian packages the build needs (skipped when they are all present),
+#   1. installs the Debian packages the build and the tests need (skipped when they are all
+#      present): compilers and libraries, Debian's chromium for the training page's browser test,
+#      Node.js and npm where the machine has no node, and the browser test's pinned npm package,
 #   2. configures and builds into build/ (Release),
 #   3. runs the main job: `fido bench --quick`, the paper's five tasks for Fido and the discrete
 #      baseline (100 seeded runs each, about 15 s on 2 cores).
@@ -10,7 +12,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake git pkg-config libeigen3-dev libgtest-dev libgmock-dev
-          libbenchmark-dev libcli11-dev nlohmann-json3-dev libcpp-httplib-dev libqrencode-dev)
+          libbenchmark-dev libcli11-dev nlohmann-json3-dev libcpp-httplib-dev libqrencode-dev
+          chromium curl)
+# The browser test runs on Node.js; a machine that already has node (and npm with it) keeps it.
+command -v node >/dev/null 2>&1 || packages+=(nodejs)
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -21,6 +27,9 @@ if ((${#missing[@]})); then
   apt-get update -qq
   apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
+
+# playwright-core, pinned by tests/browser/package-lock.json (npm ci); it drives Debian's chromium.
+bash tests/browser/setup.sh
 
 build=${FIDO_BUILD_DIR:-build}
 jobs=${FIDO_JOBS:-$(nproc)}

@@ -25,3 +25,12 @@ set_tests_properties(serve_load_test PROPERTIES LABELS load RUN_SERIAL TRUE TIME
 
 fido_test(serve_human_training_test human_training_test.cpp LABELS learning)
 target_link_libraries(serve_human_training_test PRIVATE fido::sim)
+
+# The training page in a real browser (tests/browser: Debian chromium driven by playwright-core,
+# installed by scripts/bootstrap.sh). Screenshots are kept in the build folder.
+if(TARGET fido_cli)
+  add_test(NAME serve_browser_test
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/browser/run.sh $<TARGET_FILE:fido_cli>)
+  set_tests_properties(serve_browser_test PROPERTIES LABELS browser TIMEOUT 300
+                       ENVIRONMENT "FIDO_ARTIFACTS=${PROJECT_BINARY_DIR}/browser-artifacts")
+endif()
