@@ -188,7 +188,7 @@
       $('buzzer-volume-bar').style.width = Math.max(0, Math.min(1, bz.volume)) * 100 + '%';
       sound.update(bz);
     }
-    $('motors').textContent = w.motors ? w.motors.map((m) => fmt(m)).join('  ') : '—';
+    $('motors').textContent = w.motors && w.motors.length ? w.motors.map((m) => fmt(m)).join('  ') : '—';
     $('light-row').hidden = w.light == null;
     if (w.light != null) $('light').textContent = fmt(w.light);
   }
@@ -303,7 +303,7 @@
     const target = world.view || { x: 0, y: 0, radius: 800 };
     if (!view) view = { ...target };
     if (!dragging) {  // the view glides rather than jumps, and holds still under a finger
-      const k = 0.08;
+      const k = 0.3;  // about 50 ms behind at 60 fps: keeps up with a view that follows the robot
       view.x += (target.x - view.x) * k;
       view.y += (target.y - view.y) * k;
       view.radius += (target.radius - view.radius) * k;
@@ -624,10 +624,15 @@
     const Y = (v) => h - pad - (h - 2 * pad) * (v - lo) / (hi - lo);
     g.strokeStyle = '#d0d0ca'; g.lineWidth = 1;
     g.beginPath(); g.moveTo(0, Math.round(Y(0)) + 0.5); g.lineTo(w, Math.round(Y(0)) + 0.5); g.stroke();
-    g.fillStyle = '#4a4a4a'; g.font = '11px system-ui, sans-serif'; g.textAlign = 'left';
-    g.fillText(hi.toPrecision(2), 3, 11);
-    g.textAlign = 'right';
-    g.fillText('last ' + Math.round(span / 1000) + ' s', w - 4, 11);
+    const labels = () => {  // drawn over the data, on a white halo
+      g.font = '11px system-ui, sans-serif';
+      g.lineWidth = 3; g.strokeStyle = '#fff'; g.fillStyle = '#4a4a4a';
+      g.textAlign = 'left';
+      g.strokeText(hi.toPrecision(2), 3, 11); g.fillText(hi.toPrecision(2), 3, 11);
+      const span_s = 'last ' + Math.round(span / 1000) + ' s';
+      g.textAlign = 'right';
+      g.strokeText(span_s, w - 4, 11); g.fillText(span_s, w - 4, 11);
+    };
     if (opts.dots) {
       for (const [t, v] of series) {
         const x = X(t), y = Y(v);
@@ -636,14 +641,16 @@
         g.fillStyle = rewardColor(v);
         g.beginPath(); g.arc(x, y, 3.5, 0, 2 * Math.PI); g.fill();
       }
+      labels();
       return;
     }
-    if (series.length === 0) return;
+    if (series.length === 0) { labels(); return; }
     g.strokeStyle = opts.color; g.lineWidth = 2.5; g.lineJoin = 'round';
     g.beginPath();
     series.forEach(([t, v], i) => (i ? g.lineTo(X(t), Y(v)) : g.moveTo(X(t), Y(v))));
     g.lineTo(X(now), Y(series[series.length - 1][1]));  // the value holds until it changes
     g.stroke();
+    labels();
   }
 
   let lastCharts = 0;
