@@ -332,6 +332,9 @@ struct TrainingSession::State {
           publish();
           done->set_value();
         } catch (...) {
+          // A refused command changed nothing, but a robot failure on the way paused the robot:
+          // readers must see that before the caller hears of the refusal.
+          publish();
           done->set_exception(std::current_exception());
         }
       });

@@ -16,6 +16,7 @@
 #include "fido/control_system.h"
 #include "fido/serve/sim_robot.h"
 #include "fido/serve/training_session.h"
+#include "serve/temp_dir.h"
 
 // Last: httplib.h brings in <resolv.h>, whose `_res` macro breaks Eigen's headers.
 #include <httplib.h>
@@ -31,13 +32,10 @@ const std::string kToken = "test-token-0123456789abcdef";
 class HttpApi : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("fido_http_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = std::make_unique<testing::TempDir>("fido_http_test");
     SessionConfig c;
     c.rate_hz = 200;
-    c.model = dir_ / "robot.fido";
+    c.model = *dir_ / "robot.fido";
     c.seed = 5;
     session_ = std::make_unique<TrainingSession>(std::make_unique<SimRobot>("drive", 2), c);
     ServerConfig s;
@@ -59,7 +57,7 @@ class HttpApi : public ::testing::Test {
     client_.reset();
     server_.reset();
     session_.reset();
-    fs::remove_all(dir_);
+    dir_.reset();
   }
 
   httplib::Result post(const std::string& path, const std::string& body) {
@@ -85,7 +83,7 @@ class HttpApi : public ::testing::Test {
     EXPECT_EQ(after["last_reward"], before["last_reward"]) << path << " " << body;
   }
 
-  fs::path dir_;
+  std::unique_ptr<testing::TempDir> dir_;
   std::unique_ptr<TrainingSession> session_;
   std::unique_ptr<HttpServer> server_;
   std::unique_ptr<httplib::Client> client_;
@@ -199,7 +197,7 @@ TEST_F(HttpApi, SaveLoadAndReset) {
   auto r = post("/api/save", "{}");
   ASSERT_EQ(r->status, 200) << r->body;
   EXPECT_EQ(json::parse(r->body)["saved_rewards"], 2);
-  EXPECT_EQ(ControlSystem::load(dir_ / "robot.fido").stats().rewards, 2u);
+  EXPECT_EQ(ControlSystem::load(*dir_ / "robot.fido").stats().rewards, 2u);
   post("/api/reward", R"({"reward": -1})");
   r = post("/api/load", "");
   ASSERT_EQ(r->status, 200) << r->body;

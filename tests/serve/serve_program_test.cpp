@@ -12,6 +12,7 @@
 
 #include "fido/control_system.h"
 #include "serve/server_process.h"
+#include "serve/temp_dir.h"
 
 // Last: httplib.h brings in <resolv.h>, whose `_res` macro breaks Eigen's headers.
 #include <httplib.h>
@@ -27,13 +28,6 @@ const std::string kBinary = FIDO_CLI_PATH;
 
 class ServeProgram : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("fido_serve_program_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
 
   std::vector<std::string> args(std::vector<std::string> extra = {}) const {
     std::vector<std::string> a = {"--port", "0", "--no-qr", "--rate", "100",
@@ -62,7 +56,8 @@ class ServeProgram : public ::testing::Test {
   }
   fs::path model() const { return dir_ / "robot.fido"; }
 
-  fs::path dir_;
+  testing::TempDir temp_{"fido_serve_program"};
+  const fs::path& dir_ = temp_.path();
 };
 
 TEST_F(ServeProgram, PrintsItsUrlWithARandomTokenAndListensOnLoopback) {

@@ -17,12 +17,14 @@
 #include "fido/errors.h"
 #include "fido/serve/sim_robot.h"
 #include "serve/scripted_robot.h"
+#include "serve/temp_dir.h"
 
 namespace fido::serve {
 namespace {
 
 using testing::RobotLog;
 using testing::ScriptedRobot;
+using testing::TempDir;
 namespace fs = std::filesystem;
 
 // Polls `done` until it holds or two seconds pass.
@@ -35,28 +37,25 @@ bool eventually(const std::function<bool()>& done) {
   return done();
 }
 
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("fido_session_test_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  fs::path operator/(const char* name) const { return path_ / name; }
-
- private:
-  fs::path path_;
-};
-
 SessionConfig fast(Mode mode = Mode::train) {
   SessionConfig c;
   c.rate_hz = 500;
   c.initial_mode = mode;
   c.seed = 3;
   return c;
+}
+
+// A fast session that saves its model to `model`.
+SessionConfig saving_to(const fs::path& model, std::size_t autosave_every = 25) {
+  SessionConfig c = fast();
+  c.model = model;
+  c.autosave_every = autosave_every;
+  return c;
+}
+
+// Rewards apply once the robot has acted.
+void wait_for_an_action(const TrainingSession& session) {
+  ASSERT_TRUE(eventually([&] { return session.status().actions >= 1u; }));
 }
 
 // A session whose clock never ticks again after the first step: commands alone move it.
@@ -202,7 +201,7 @@ TEST(TrainingSession, BadConfigsAreRefused) {
 TEST(TrainingSession, CommandsFromManyThreadsAreAllApplied) {
   RobotLog log;
   TrainingSession session(std::make_unique<ScriptedRobot>(log), fast());
-  ASSERT_TRUE(eventually([&] { return session.status().actions >= 1u; }));
+  wait_for_an_action(session);
   std::vector<std::thread> threads;
   for (int t = 0; t < 8; ++t) {
     threads.emplace_back([&session, t] {
@@ -219,19 +218,14 @@ TEST(TrainingSessionModel, AutosavesEveryNRewardsAndResumesAfterARestart) {
   TempDir dir;
   const fs::path model = dir / "robot.fido";
   RobotLog log;
-  SessionConfig c = fast();
-  c.model = model;
-  c.autosave_every = 4;
+  const SessionConfig c = saving_to(model, 4);
   {
     TrainingSession session(std::make_unique<ScriptedRobot>(log), c);
-    ASSERT_TRUE(eventually([&] { return session.status().actions >= 1u; }));
+    wait_for_an_action(session);
     for (int i = 0; i < 4; ++i) session.reward(0.5);
     ASSERT_TRUE(eventually([&] { return fs::exists(model); }));
     EXPECT_EQ(ControlSystem::load(model).stats().rewards, 4u);
-    ASSERT_TRUE(eventually([&] {
-      session.status();
-      return session.save().saved_rewards == std::optional<std::uint64_t>(4);
-    }));
+    EXPECT_EQ(session.save().saved_rewards, std::optional<std::uint64_t>(4));
     for (int i = 0; i < 3; ++i) session.reward(-0.5);
   }  // shutdown saves: 7 rewards
   EXPECT_EQ(ControlSystem::load(model).stats().rewards, 7u);
@@ -244,11 +238,9 @@ TEST(TrainingSessionModel, ModeChangesSave) {
   TempDir dir;
   const fs::path model = dir / "robot.fido";
   RobotLog log;
-  SessionConfig c = fast();
-  c.model = model;
-  c.autosave_every = 0;
+  const SessionConfig c = saving_to(model, 0);
   TrainingSession session(std::make_unique<ScriptedRobot>(log), c);
-  ASSERT_TRUE(eventually([&] { return session.status().actions >= 1u; }));
+  wait_for_an_action(session);
   session.reward(0.5);
   session.reward(0.5);
   session.set_mode(Mode::run);
@@ -267,10 +259,9 @@ TEST(TrainingSessionModel, LoadingABadFileKeepsTheRunningModel) {
   TempDir dir;
   const fs::path model = dir / "robot.fido";
   RobotLog log;
-  SessionConfig c = fast();
-  c.model = model;
+  const SessionConfig c = saving_to(model);
   TrainingSession session(std::make_unique<ScriptedRobot>(log), c);
-  ASSERT_TRUE(eventually([&] { return session.status().actions >= 1u; }));
+  wait_for_an_action(session);
   session.reward(0.5);
   session.save();
   { std::ofstream(model, std::ios::binary | std::ios::trunc) << "not a model"; }
@@ -282,11 +273,9 @@ TEST(TrainingSessionModel, LoadingABadFileKeepsTheRunningModel) {
 TEST(TrainingSessionModel, LoadGoesBackToTheSavedModel) {
   TempDir dir;
   RobotLog log;
-  SessionConfig c = fast();
-  c.model = dir / "robot.fido";
-  c.autosave_every = 0;
+  const SessionConfig c = saving_to(dir / "robot.fido", 0);
   TrainingSession session(std::make_unique<ScriptedRobot>(log), c);
-  ASSERT_TRUE(eventually([&] { return session.status().actions >= 1u; }));
+  wait_for_an_action(session);
   session.reward(0.5);
   session.save();
   session.reward(0.5);
@@ -299,8 +288,7 @@ TEST(TrainingSessionModel, ABadModelFileAtStartIsAnError) {
   const fs::path model = dir / "robot.fido";
   { std::ofstream(model, std::ios::binary) << "garbage"; }
   RobotLog log;
-  SessionConfig c = fast();
-  c.model = model;
+  const SessionConfig c = saving_to(model);
   EXPECT_THROW(TrainingSession(std::make_unique<ScriptedRobot>(log), c), ModelError);
 }
 
@@ -313,15 +301,14 @@ TEST(TrainingSessionModel, AModelForAnotherRobotIsRefused) {
   other.action_max = {1.0};
   ControlSystem(other).save(model);
   RobotLog log;
-  SessionConfig c = fast();
-  c.model = model;
+  const SessionConfig c = saving_to(model);
   EXPECT_THROW(TrainingSession(std::make_unique<ScriptedRobot>(log), c), std::invalid_argument);
 }
 
 TEST(TrainingSessionModel, ResetForgetsAndRestartsTheRobot) {
   RobotLog log;
   TrainingSession session(std::make_unique<ScriptedRobot>(log), fast());
-  ASSERT_TRUE(eventually([&] { return session.status().actions >= 1u; }));
+  wait_for_an_action(session);
   session.reward(0.5);
   const SessionStatus s = session.reset();
   EXPECT_EQ(s.rewards, 0u);
