@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fido/control_system.h"
+#include "fido/rng.h"
 #include "fido/serve/sim_robot.h"
 #include "fido/serve/training_session.h"
 #include "serve/temp_dir.h"
@@ -263,6 +264,39 @@ TEST_F(HttpApi, ManyPagesSeeTheSameRobot) {
   a.Post("/api/reward", R"({"reward": 0.5})", "application/json");
   a.Post("/api/reward", R"({"reward": 0.5})", "application/json");
   EXPECT_EQ(json::parse(b.Get("/api/status")->body)["rewards"], 2);
+}
+
+// The server never crashes on any input: random bodies, paths, methods and headers, then the API
+// still answers.
+TEST_F(HttpApi, SurvivesRandomRequests) {
+  fido::Rng rng(2026);
+  const std::vector<std::string> paths = {"/api/reward", "/api/mode", "/api/stop", "/api/save",
+                                          "/api/load", "/api/reset", "/api/world", "/api/status",
+                                          "/api/events", "/", "/api/%00", "/api/reward?token=x"};
+  const std::string alphabet = "{}[]\":,.-+eE0123456789 \t\n\r\\abcnrtfuelsmodewadrx\x01\xff";
+  for (int i = 0; i < 400; ++i) {
+    std::string body;
+    const std::size_t n = rng.below(64);
+    for (std::size_t k = 0; k < n; ++k) body += alphabet[rng.below(alphabet.size())];
+    if (i % 7 == 0) body = R"({"reward": )" + body + "}";
+    if (i % 11 == 0) body = R"({"mode": ")" + body + "\"}";
+    const std::string& path = paths[rng.below(paths.size())];
+    const std::size_t method = rng.below(4);
+    auto send = [&]() -> httplib::Result {
+      switch (method) {
+        case 0: return client_->Post(path.c_str(), body, "application/json");
+        case 1: return client_->Put(path.c_str(), body, "text/plain");
+        case 2: return client_->Delete(path.c_str());
+        default: return client_->Post(path.c_str(), {{"X-Junk", body.substr(0, 16)}}, body, "x/y");
+      }
+    };
+    const httplib::Result r = send();
+    ASSERT_TRUE(r) << "request " << i << " got no answer: the server died?";
+    EXPECT_GE(r->status, 200) << i;
+  }
+  auto r = client_->Get("/api/status");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
 }
 
 TEST(HttpServerConfig, ShortTokensAndBusyPortsAreRefused) {
