@@ -1,6 +1,7 @@
 #include "util/checks.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "fido/learner.h"
@@ -24,6 +25,14 @@ void copy_finite_state(std::string_view owner, std::string_view what, std::span<
     if (!std::isfinite(values[i])) {
       throw std::invalid_argument(std::string(owner) + ": " + std::string(what) + "[" +
                                   std::to_string(i) + "] is not finite");
+    }
+    // In a float build (FIDO_SCALAR=float) a finite double beyond FLT_MAX would become inf in the
+    // cast below and poison the network, so it is refused like a non-finite value.
+    if (std::abs(values[i]) > kMaxScalarInput) {
+      throw std::invalid_argument(std::string(owner) + ": " + std::string(what) + "[" +
+                                  std::to_string(i) + "] = " + std::to_string(values[i]) +
+                                  " is beyond the range of this build's scalar (|v| <= " +
+                                  std::to_string(kMaxScalarInput) + ")");
     }
   }
   for (std::size_t i = 0; i < values.size(); ++i) {

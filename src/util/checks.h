@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <span>
 #include <string>
 #include <string_view>
@@ -19,8 +20,11 @@ inline void require_field(bool ok, std::string_view owner, std::string_view fiel
   if (!ok) fail_field(owner, field, std::to_string(value), rule);
 }
 
-// Checks that `values` has `dims` finite entries, then copies them into `into` (already sized).
-// `owner` and `what` name the caller and the argument in the message.
+// The largest input magnitude the internal scalar holds: DBL_MAX, or FLT_MAX in a float build.
+inline constexpr double kMaxScalarInput = static_cast<double>(std::numeric_limits<Scalar>::max());
+
+// Checks that `values` has `dims` finite entries, each within +-kMaxScalarInput, then copies them
+// into `into` (already sized). `owner` and `what` name the caller and the argument in the message.
 void copy_finite_state(std::string_view owner, std::string_view what, std::span<const double> values,
                        std::size_t dims, Vector& into);
 

@@ -12,11 +12,13 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "fido/learner.h"
 #include "fido/rng.h"
+#include "fido/scalar.h"
 
 #include "api/run_isolated.h"
 
@@ -285,6 +287,27 @@ TEST_F(ControlSystemBadCall, NonFiniteState) {
       expect_rejected([&] { (void)cs_.best_action(s); }, "best_action(non-finite)");
     }
   }
+}
+
+// Regression: in a float build a finite double above FLT_MAX used to become inf in the cast to
+// the internal scalar. It must be refused there, and stay legal where the scalar is double.
+TEST_F(ControlSystemBadCall, StateBeyondTheScalarRange) {
+  const double huge = std::nextafter(static_cast<double>(std::numeric_limits<float>::max()), kInf);
+  for (double v : {huge, -huge, 1e300}) {
+    if constexpr (std::is_same_v<fido::Scalar, float>) {
+      expect_rejected([&] { cs_.choose_action({v, 0.0}); }, "choose_action(beyond FLT_MAX)");
+      expect_rejected([&] { (void)cs_.best_action({0.0, v}); }, "best_action(beyond FLT_MAX)");
+      cs_.choose_action({0.4, 0.4});
+      expect_rejected([&] { cs_.reward(0.5, {v, 0.0}); }, "reward(new_state beyond FLT_MAX)");
+      cs_.reward(0.5, {0.0, 0.0});
+    } else {
+      EXPECT_NO_THROW(cs_.choose_action({v, 0.0}));
+      EXPECT_NO_THROW(cs_.reward(0.5, {0.0, 0.0}));
+    }
+  }
+  const double largest = static_cast<double>(std::numeric_limits<float>::max());
+  EXPECT_NO_THROW(cs_.choose_action({largest, -largest}));
+  EXPECT_NO_THROW(cs_.reward(0.5, {0.0, 0.0}));
 }
 
 TEST_F(ControlSystemBadCall, NonFiniteRewardOrNewState) {
