@@ -11,19 +11,27 @@
 #include <tuple>
 #include <vector>
 
+#include "scalar_tolerance.h"
+
 namespace fido::nn {
 namespace {
 
+using fido::testing::actual_step;
+using fido::testing::by_scalar;
+using fido::testing::kFiniteDifferenceStep;
+
 Vector random_vector(Rng& rng, Eigen::Index n, double lo = -1.0, double hi = 1.0) {
   Vector v(n);
-  for (Eigen::Index i = 0; i < n; ++i) v[i] = rng.uniform(lo, hi);
+  for (Eigen::Index i = 0; i < n; ++i)
+    v[i] = static_cast<Scalar>(rng.uniform(lo, hi));
   return v;
 }
 
 // Gives every weight and bias a random value, so that zero biases cannot hide a bias bug.
 void randomise(Parameters& p, Rng& rng, double scale = 1.0) {
   for (auto& w : p.weights) {
-    for (Eigen::Index i = 0; i < w.size(); ++i) w.data()[i] = rng.uniform(-scale, scale);
+    for (Eigen::Index i = 0; i < w.size(); ++i)
+      w.data()[i] = static_cast<Scalar>(rng.uniform(-scale, scale));
   }
   for (auto& b : p.biases) b = random_vector(rng, b.size(), -scale, scale);
 }
@@ -31,7 +39,7 @@ void randomise(Parameters& p, Rng& rng, double scale = 1.0) {
 Scalar apply(Activation a, Scalar z) {
   switch (a) {
     case Activation::sigmoid:
-      return 1.0 / (1.0 + std::exp(-z));
+      return Scalar{1} / (Scalar{1} + std::exp(-z));
     case Activation::tanh:
       return std::tanh(z);
     case Activation::relu:
@@ -54,7 +62,7 @@ Vector reference_forward(const Network& net, const Vector& input, double* min_ab
     for (Eigen::Index i = 0; i < p.weights[l].rows(); ++i) {
       Scalar z = p.biases[l][i];
       for (Eigen::Index j = 0; j < p.weights[l].cols(); ++j) z += p.weights[l](i, j) * a[j];
-      smallest = std::min(smallest, std::abs(z));
+      smallest = std::min(smallest, static_cast<double>(std::abs(z)));
       next[i] = apply(last ? net.output_activation() : net.hidden_activation(), z);
     }
     a = next;
@@ -120,18 +128,21 @@ TEST_P(NetworkGradient, BackwardMatchesCentralDifferences) {
   gradient.zeros_like(net.parameters());
   net.backward(ws, out - target, gradient);
 
-  const double h = 1e-6;
+  const double h = kFiniteDifferenceStep;
   std::size_t checked = 0;
   double largest = 0;
   auto check = [&](Scalar& param, Scalar analytic, const std::string& where) {
     const Scalar saved = param;
-    param = saved + h;
+    param = static_cast<Scalar>(saved + h);
     const double up = half_squared_error(net, input, target);
-    param = saved - h;
+    param = static_cast<Scalar>(saved - h);
     const double down = half_squared_error(net, input, target);
     param = saved;
-    const double numeric = (up - down) / (2 * h);
-    EXPECT_NEAR(analytic, numeric, 1e-7 + 1e-6 * std::abs(numeric)) << where;
+    const double numeric = (up - down) / actual_step(saved, h);
+    EXPECT_NEAR(analytic, numeric,
+                by_scalar(1e-7, 2e-4) +
+                    by_scalar(1e-6, 1e-2) * std::abs(numeric))
+        << where;
     largest = std::max(largest, std::abs(numeric));
     ++checked;
   };
@@ -187,8 +198,10 @@ TEST(Network, BackwardAddsIntoTheGradient) {
   net.forward(input, ws);
   net.backward(ws, out_grad, accumulated);
   for (std::size_t l = 0; l < once.layer_count(); ++l) {
-    EXPECT_TRUE(accumulated.weights[l].isApprox(offset.weights[l] + once.weights[l], 1e-14));
-    EXPECT_TRUE(accumulated.biases[l].isApprox(offset.biases[l] + once.biases[l], 1e-14));
+    EXPECT_TRUE(accumulated.weights[l].isApprox(
+        offset.weights[l] + once.weights[l], by_scalar(1e-14, 1e-5)));
+    EXPECT_TRUE(accumulated.biases[l].isApprox(
+        offset.biases[l] + once.biases[l], by_scalar(1e-14, 1e-5)));
   }
 }
 
@@ -223,7 +236,8 @@ TEST(Network, ForwardMatchesAPlainLoopForEveryActivation) {
       for (int n = 0; n < 10; ++n) {
         const Vector input = random_vector(rng, 3, -2, 2);
         const Vector expected = reference_forward(net, input);
-        EXPECT_TRUE(net.forward(input, ws).isApprox(expected, 1e-12))
+        EXPECT_TRUE(
+            net.forward(input, ws).isApprox(expected, by_scalar(1e-12, 1e-5)))
             << to_string(hidden) << "/" << to_string(output);
       }
     }
@@ -299,7 +313,9 @@ TEST(Network, AddHiddenNeuronLeavesOutputsUnchanged) {
     for (int n = 0; n < 200; ++n) {
       const Vector input = random_vector(rng, 3, -3, 3);
       const Vector expected = before.forward(input, ws_before);
-      EXPECT_TRUE(net.forward(input, ws_after).isApprox(expected, 1e-13)) << "input " << n;
+      EXPECT_TRUE(net.forward(input, ws_after)
+                      .isApprox(expected, by_scalar(1e-13, 1e-5)))
+          << "input " << n;
     }
   }
 }
@@ -366,11 +382,11 @@ TEST(Network, InsertAndRemoveOutputsLeaveTheOtherOutputsUnchanged) {
     const Vector input = random_vector(rng, 3, -2, 2);
     const Vector old_out = before.forward(input, ws_before);
     const Vector new_out = net.forward(input, ws_after);
-    EXPECT_NEAR(new_out[0], old_out[0], 1e-13);
+    EXPECT_NEAR(new_out[0], old_out[0], by_scalar(1e-13, 1e-6));
     EXPECT_EQ(new_out[1], 0.25);  // zero weights: the output is its bias
     EXPECT_EQ(new_out[2], -0.75);
-    EXPECT_NEAR(new_out[3], old_out[1], 1e-13);
-    EXPECT_NEAR(new_out[4], old_out[2], 1e-13);
+    EXPECT_NEAR(new_out[3], old_out[1], by_scalar(1e-13, 1e-6));
+    EXPECT_NEAR(new_out[4], old_out[2], by_scalar(1e-13, 1e-6));
   }
 
   net.remove_outputs(1, 2);
@@ -390,8 +406,8 @@ TEST(Network, OutputsCanBeInsertedAtEitherEnd) {
   const Vector old_out = before.forward(input, ws_before);
   const Vector new_out = net.forward(input, ws_after);
   EXPECT_EQ(new_out[0], 1.5);
-  EXPECT_NEAR(new_out[1], old_out[0], 1e-13);
-  EXPECT_NEAR(new_out[2], old_out[1], 1e-13);
+  EXPECT_NEAR(new_out[1], old_out[0], by_scalar(1e-13, 1e-6));
+  EXPECT_NEAR(new_out[2], old_out[1], by_scalar(1e-13, 1e-6));
   EXPECT_EQ(new_out[3], -1.5);
 
   net.remove_outputs(3, 1);

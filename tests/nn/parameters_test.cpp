@@ -102,14 +102,17 @@ TEST(Parameters, AddScaledAddsElementwise) {
   Parameters a = make_parameters(7);
   const Parameters original = a;
   const Parameters b = make_parameters(8);
-  a.add_scaled(b, -2.5);
+  const Scalar scale = -2.5;
+  a.add_scaled(b, scale);
+  // The reference is computed in the build's scalar, so float builds match exactly too.
   for (std::size_t l = 0; l < a.layer_count(); ++l) {
     for (Eigen::Index i = 0; i < a.weights[l].size(); ++i) {
-      EXPECT_DOUBLE_EQ(a.weights[l].data()[i],
-                       original.weights[l].data()[i] - 2.5 * b.weights[l].data()[i]);
+      const Scalar expected = original.weights[l].data()[i] + scale * b.weights[l].data()[i];
+      EXPECT_DOUBLE_EQ(a.weights[l].data()[i], expected);
     }
     for (Eigen::Index i = 0; i < a.biases[l].size(); ++i) {
-      EXPECT_DOUBLE_EQ(a.biases[l][i], original.biases[l][i] - 2.5 * b.biases[l][i]);
+      const Scalar expected = original.biases[l][i] + scale * b.biases[l][i];
+      EXPECT_DOUBLE_EQ(a.biases[l][i], expected);
     }
   }
 }

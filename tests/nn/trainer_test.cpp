@@ -15,9 +15,12 @@
 
 #include "fido/nn/network.h"
 #include "fido/rng.h"
+#include "scalar_tolerance.h"
 
 namespace fido::nn {
 namespace {
+
+using fido::testing::near_tolerance;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -158,9 +161,12 @@ TEST(Trainer, AdadeltaStepsMatchZeilersRuleByHand) {
     Parameters g = tiny(gradients[0][0], gradients[0][1], gradients[0][2]);
     trainer.step(params, g);
     const double dx = -std::sqrt(1e-4) / std::sqrt(0.0041) * 0.2;
-    EXPECT_NEAR(trainer.first_state().weights[0](0, 0), 0.004, 1e-15);
-    EXPECT_NEAR(params.weights[0](0, 0), 0.5 + dx, 1e-15);
-    EXPECT_NEAR(trainer.second_state().weights[0](0, 0), 0.1 * dx * dx, 1e-15);
+    EXPECT_NEAR(trainer.first_state().weights[0](0, 0), 0.004,
+                near_tolerance(0.004, 1e-15));
+    EXPECT_NEAR(params.weights[0](0, 0), 0.5 + dx,
+                near_tolerance(0.5 + dx, 1e-15));
+    EXPECT_NEAR(trainer.second_state().weights[0](0, 0), 0.1 * dx * dx,
+                near_tolerance(0.1 * dx * dx, 1e-15));
     for (int i = 0; i < 3; ++i) expected[i].step(gradients[0][i], 0.9, 1e-4, 1.0);
   }
   for (int s = 1; s < 3; ++s) {
@@ -176,9 +182,13 @@ TEST(Trainer, AdadeltaStepsMatchZeilersRuleByHand) {
                           trainer.second_state().weights[0](0, 1),
                           trainer.second_state().biases[0][0]};
   for (int i = 0; i < 3; ++i) {
-    EXPECT_NEAR(got[i], expected[i].x, 1e-14) << "parameter " << i;
-    EXPECT_NEAR(eg2[i], expected[i].eg2, 1e-14) << "parameter " << i;
-    EXPECT_NEAR(edx2[i], expected[i].edx2, 1e-16) << "parameter " << i;
+    EXPECT_NEAR(got[i], expected[i].x, near_tolerance(expected[i].x, 1e-14))
+        << "parameter " << i;
+    EXPECT_NEAR(eg2[i], expected[i].eg2, near_tolerance(expected[i].eg2, 1e-14))
+        << "parameter " << i;
+    EXPECT_NEAR(edx2[i], expected[i].edx2,
+                near_tolerance(expected[i].edx2, 1e-16))
+        << "parameter " << i;
   }
   EXPECT_EQ(trainer.steps(), 3u);
 }
@@ -196,9 +206,12 @@ TEST(Trainer, AdadeltaLearningRateMultipliesTheStep) {
     trainer.step(params, g);
     for (int i = 0; i < 3; ++i) expected[i].step(gv[i], config.rho, config.epsilon, 0.5);
   }
-  EXPECT_NEAR(params.weights[0](0, 0), expected[0].x, 1e-15);
-  EXPECT_NEAR(params.weights[0](0, 1), expected[1].x, 1e-15);
-  EXPECT_NEAR(params.biases[0][0], expected[2].x, 1e-15);
+  EXPECT_NEAR(params.weights[0](0, 0), expected[0].x,
+              near_tolerance(expected[0].x, 1e-15));
+  EXPECT_NEAR(params.weights[0](0, 1), expected[1].x,
+              near_tolerance(expected[1].x, 1e-15));
+  EXPECT_NEAR(params.biases[0][0], expected[2].x,
+              near_tolerance(expected[2].x, 1e-15));
 }
 
 TEST(Trainer, SgdWithMomentumFollowsTheVelocityRule) {
@@ -206,15 +219,21 @@ TEST(Trainer, SgdWithMomentumFollowsTheVelocityRule) {
   Parameters params = tiny(1.0, 2.0, 3.0);
   trainer.step(params, tiny(1.0, -1.0, 2.0));
   // v1 = -0.1 g1
-  EXPECT_NEAR(params.weights[0](0, 0), 1.0 - 0.1, 1e-15);
-  EXPECT_NEAR(params.weights[0](0, 1), 2.0 + 0.1, 1e-15);
-  EXPECT_NEAR(params.biases[0][0], 3.0 - 0.2, 1e-15);
+  EXPECT_NEAR(params.weights[0](0, 0), 1.0 - 0.1,
+              near_tolerance(1.0 - 0.1, 1e-15));
+  EXPECT_NEAR(params.weights[0](0, 1), 2.0 + 0.1,
+              near_tolerance(2.0 + 0.1, 1e-15));
+  EXPECT_NEAR(params.biases[0][0], 3.0 - 0.2, near_tolerance(3.0 - 0.2, 1e-15));
   trainer.step(params, tiny(0.0, 4.0, -2.0));
   // v2 = 0.5 v1 - 0.1 g2
-  EXPECT_NEAR(params.weights[0](0, 0), 1.0 - 0.1 - 0.05, 1e-15);
-  EXPECT_NEAR(params.weights[0](0, 1), 2.0 + 0.1 + 0.05 - 0.4, 1e-15);
-  EXPECT_NEAR(params.biases[0][0], 3.0 - 0.2 - 0.1 + 0.2, 1e-15);
-  EXPECT_NEAR(trainer.first_state().weights[0](0, 1), 0.05 - 0.4, 1e-15);
+  EXPECT_NEAR(params.weights[0](0, 0), 1.0 - 0.1 - 0.05,
+              near_tolerance(1.0 - 0.1 - 0.05, 1e-15));
+  EXPECT_NEAR(params.weights[0](0, 1), 2.0 + 0.1 + 0.05 - 0.4,
+              near_tolerance(2.0 + 0.1 + 0.05 - 0.4, 1e-15));
+  EXPECT_NEAR(params.biases[0][0], 3.0 - 0.2 - 0.1 + 0.2,
+              near_tolerance(3.0 - 0.2 - 0.1 + 0.2, 1e-15));
+  EXPECT_NEAR(trainer.first_state().weights[0](0, 1), 0.05 - 0.4,
+              near_tolerance(0.05 - 0.4, 1e-15));
 }
 
 TEST(Trainer, AdamFollowsKingmaAndBa) {
@@ -239,14 +258,14 @@ TEST(Trainer, AdamFollowsKingmaAndBa) {
       const double v_hat = v / (1 - std::pow(0.99, t));
       x -= 0.01 * m_hat / (std::sqrt(v_hat) + 1e-8);
     }
-    EXPECT_NEAR(got[i], x, 1e-15) << "parameter " << i;
+    EXPECT_NEAR(got[i], x, near_tolerance(x, 1e-15)) << "parameter " << i;
   }
   // The first bias-corrected step is -lr·sign(g) for any g far above epsilon.
   Trainer fresh(config);
   Parameters p = tiny(0, 0, 0);
   fresh.step(p, tiny(123.0, -1e-3, 0.0));
-  EXPECT_NEAR(p.weights[0](0, 0), -0.01, 1e-9);
-  EXPECT_NEAR(p.weights[0](0, 1), 0.01, 1e-6);
+  EXPECT_NEAR(p.weights[0](0, 0), -0.01, near_tolerance(-0.01, 1e-9));
+  EXPECT_NEAR(p.weights[0](0, 1), 0.01, near_tolerance(0.01, 1e-6));
   EXPECT_EQ(p.biases[0][0], 0.0);
   EXPECT_EQ(fresh.steps(), 1u);
 }

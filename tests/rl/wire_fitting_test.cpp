@@ -14,32 +14,42 @@
 #include <tuple>
 
 #include "fido/rng.h"
+#include "scalar_tolerance.h"
 
 namespace fido::rl {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
+using fido::testing::actual_step;
+using fido::testing::by_scalar;
+// Rounding noise of a value of order 1 after Eq. 4's handful of sums and
+// divisions.
+constexpr double kRounding = by_scalar(1e-12, 1e-6);
 
 // Random wires in [-1, 1]^dims with values in [-1, 1], the best of them ahead of the rest by at
 // least `margin` (so that a small perturbation cannot change which wire is best).
 Matrix random_wires(Rng& rng, Eigen::Index dims, Eigen::Index n, double margin = 0.0) {
   Matrix wires(dims + 1, n);
-  for (Eigen::Index i = 0; i < wires.size(); ++i) wires.data()[i] = rng.uniform(-1, 1);
+  for (Eigen::Index i = 0; i < wires.size(); ++i)
+    wires.data()[i] = static_cast<Scalar>(rng.uniform(-1, 1));
   if (n > 1 && margin > 0) {
     const auto best = static_cast<Eigen::Index>(rng.below(static_cast<std::size_t>(n)));
     double others = -INFINITY;
     for (Eigen::Index i = 0; i < n; ++i) {
-      if (i != best) others = std::max(others, wires(dims, i));
+      if (i != best)
+        others = std::max(others, static_cast<double>(wires(dims, i)));
     }
-    wires(dims, best) = others + margin + rng.uniform(0, 0.5);
+    wires(dims, best) =
+        static_cast<Scalar>(others + margin + rng.uniform(0, 0.5));
   }
   return wires;
 }
 
 Vector random_action(Rng& rng, Eigen::Index dims, double lo = -1.2, double hi = 1.2) {
   Vector a(dims);
-  for (Eigen::Index i = 0; i < dims; ++i) a[i] = rng.uniform(lo, hi);
+  for (Eigen::Index i = 0; i < dims; ++i)
+    a[i] = static_cast<Scalar>(rng.uniform(lo, hi));
   return a;
 }
 
@@ -47,7 +57,9 @@ double min_squared_distance(const Vector& action, const Matrix& wires) {
   const Eigen::Index dims = wires.rows() - 1;
   double best = INFINITY;
   for (Eigen::Index i = 0; i < wires.cols(); ++i) {
-    best = std::min(best, (action - wires.col(i).head(dims)).squaredNorm());
+    best = std::min(
+        best,
+        static_cast<double>((action - wires.col(i).head(dims)).squaredNorm()));
   }
   return best;
 }
@@ -74,7 +86,7 @@ TEST_P(WireFitterGradient, MatchesCentralDifferencesForEveryWireComponent) {
   const auto [dims, n, c, k] = GetParam();
   const WireFitter fitter(c, k);
   Rng rng(static_cast<std::uint64_t>(dims * 1000 + n * 10) + static_cast<std::uint64_t>(c * 100));
-  const double h = 1e-6;
+  const double h = fido::testing::kFiniteDifferenceStep;
 
   for (int trial = 0; trial < 5; ++trial) {
     Matrix wires = random_wires(rng, dims, n, 0.05);
@@ -87,25 +99,28 @@ TEST_P(WireFitterGradient, MatchesCentralDifferencesForEveryWireComponent) {
     const Scalar value = fitter.value_and_gradient(action, wires, gradient);
     ASSERT_EQ(gradient.rows(), wires.rows());
     ASSERT_EQ(gradient.cols(), wires.cols());
-    EXPECT_NEAR(value, fitter.value(action, wires), 1e-14);
+    EXPECT_NEAR(value, fitter.value(action, wires), by_scalar(1e-14, 1e-6));
 
     const std::size_t best = WireFitter::best_wire(wires);
     double largest = 0;
     for (Eigen::Index i = 0; i < wires.cols(); ++i) {
       for (Eigen::Index r = 0; r < wires.rows(); ++r) {
         const Scalar saved = wires(r, i);
-        wires(r, i) = saved + h;
+        wires(r, i) = static_cast<Scalar>(saved + h);
         const double up = fitter.value(action, wires);
         ASSERT_EQ(WireFitter::best_wire(wires), best) << "the step changed the best wire";
-        wires(r, i) = saved - h;
+        wires(r, i) = static_cast<Scalar>(saved - h);
         const double down = fitter.value(action, wires);
         ASSERT_EQ(WireFitter::best_wire(wires), best) << "the step changed the best wire";
         wires(r, i) = saved;
-        const double numeric = (up - down) / (2 * h);
+        const double numeric = (up - down) / actual_step(saved, h);
         largest = std::max(largest, std::abs(numeric));
-        EXPECT_NEAR(gradient(r, i), numeric, 1e-6 + 1e-5 * std::abs(numeric))
-            << (r == dims ? "q" : "action component ") << (r == dims ? "" : std::to_string(r))
-            << " of wire " << i << (static_cast<std::size_t>(i) == best ? " (best)" : "")
+        EXPECT_NEAR(gradient(r, i), numeric,
+                    by_scalar(1e-6, 1e-3) +
+                        by_scalar(1e-5, 1e-2) * std::abs(numeric))
+            << (r == dims ? "q" : "action component ")
+            << (r == dims ? "" : std::to_string(r)) << " of wire " << i
+            << (static_cast<std::size_t>(i) == best ? " (best)" : "")
             << ", trial " << trial;
       }
     }
@@ -136,7 +151,8 @@ TEST(WireFitter, ValueIsEquation4) {
       const auto dims = static_cast<Eigen::Index>(1 + rng.below(4));
       const Matrix wires = random_wires(rng, dims, static_cast<Eigen::Index>(1 + rng.below(8)));
       const Vector action = random_action(rng, dims);
-      EXPECT_NEAR(fitter.value(action, wires), interpolate(action, wires, c, 1e-3), 1e-12);
+      EXPECT_NEAR(fitter.value(action, wires),
+                  interpolate(action, wires, c, 1e-3), kRounding);
     }
   }
 }
@@ -164,8 +180,10 @@ TEST(WireFitter, NeverExceedsTheBestWireOnADenseGrid) {
         for (int y = 0; y <= 100; ++y) {
           a << -1.5 + 0.03 * x, -1.5 + 0.03 * y;
           const double q = fitter.value(a, wires);
-          ASSERT_LE(q, q_max + 1e-12) << "at (" << a[0] << ", " << a[1] << ")";
-          ASSERT_GE(q, q_min - 1e-12) << "at (" << a[0] << ", " << a[1] << ")";
+          ASSERT_LE(q, q_max + kRounding)
+              << "at (" << a[0] << ", " << a[1] << ")";
+          ASSERT_GE(q, q_min - kRounding)
+              << "at (" << a[0] << ", " << a[1] << ")";
         }
       }
     }
@@ -180,7 +198,8 @@ TEST(WireFitter, NeverExceedsTheBestWireAtRandomActions) {
     const Matrix wires = random_wires(rng, dims, static_cast<Eigen::Index>(1 + rng.below(10)));
     const double q_max = wires.row(dims).maxCoeff();
     for (int n = 0; n < 50; ++n) {
-      ASSERT_LE(fitter.value(random_action(rng, dims, -3, 3), wires), q_max + 1e-12);
+      ASSERT_LE(fitter.value(random_action(rng, dims, -3, 3), wires),
+                q_max + kRounding);
     }
   }
 }
@@ -219,9 +238,10 @@ TEST(WireFitter, AtTheBestWireTheValueIsTheBestQUpToOrderK) {
       double previous_gap = 0;
       for (double k : {1e-2, 1e-3, 1e-4, 1e-5}) {
         const double gap = q_max - WireFitter(c, k).value(at_best, wires);
-        EXPECT_GE(gap, -1e-12);
-        EXPECT_LE(gap, k * bound_over_k + 1e-12) << "k = " << k << ", c = " << c;
-        if (k < 1e-3 && gap > 1e-12) {
+        EXPECT_GE(gap, -kRounding);
+        EXPECT_LE(gap, k * bound_over_k + kRounding)
+            << "k = " << k << ", c = " << c;
+        if (k < 1e-3 && gap > 10 * kRounding) {
           // Ten times smaller k, about ten times smaller gap.
           EXPECT_NEAR(previous_gap / gap, 10.0, 1.5) << "k = " << k << ", c = " << c;
         }
@@ -237,7 +257,8 @@ TEST(WireFitter, OneWireGivesItsValueEverywhere) {
   wire << 0.3, -0.2, 1.75;
   Rng rng(8);
   for (int n = 0; n < 20; ++n) {
-    EXPECT_NEAR(fitter.value(random_action(rng, 2, -5, 5), wire), 1.75, 1e-12);
+    EXPECT_NEAR(fitter.value(random_action(rng, 2, -5, 5), wire), 1.75,
+                kRounding);
   }
 }
 
@@ -261,7 +282,7 @@ TEST(WireFitter, NearerWiresWeighMore) {
   a << -0.9;
   EXPECT_LT(fitter.value(a, wires), 0.1);
   a << 0.0;
-  EXPECT_NEAR(fitter.value(a, wires), 0.5, 1e-12);
+  EXPECT_NEAR(fitter.value(a, wires), 0.5, kRounding);
 }
 
 TEST(WireFitter, ConstructorRejectsBadSmoothingAndK) {
