@@ -6,14 +6,33 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(FIDO_BUILD_TESTS "Build the unit tests" ${PROJECT_IS_TOP_LEVEL})
-option(FIDO_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ${PROJECT_IS_TOP_LEVEL})
+# A bare-metal board (folder boards/<name>): builds the library for it with the board's defaults
+# (float scalar, no file system) and its firmware examples, without tests or tools.
+set(FIDO_BOARD "" CACHE STRING "Bare-metal board to build for (boards/<name>), or empty for a host")
+if(FIDO_BOARD)
+  if(NOT EXISTS ${PROJECT_SOURCE_DIR}/boards/${FIDO_BOARD}/CMakeLists.txt)
+    message(FATAL_ERROR "FIDO_BOARD: no folder boards/${FIDO_BOARD}")
+  endif()
+  set(fido_host_default OFF)
+  set(fido_scalar_default float)
+  set(fido_filesystem_default OFF)
+else()
+  set(fido_host_default ${PROJECT_IS_TOP_LEVEL})
+  set(fido_scalar_default double)
+  set(fido_filesystem_default ON)
+endif()
+
+option(FIDO_BUILD_TESTS "Build the unit tests" ${fido_host_default})
+option(FIDO_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ${fido_host_default})
 option(FIDO_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
 option(FIDO_BUILD_TOOLS "Build fido::bench and the fido program (needs CLI11 and nlohmann-json)"
-       ${PROJECT_IS_TOP_LEVEL})
+       ${fido_host_default})
 option(FIDO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FIDO_WERROR "Treat warnings as errors" OFF)
-set(FIDO_SCALAR "double" CACHE STRING "Internal scalar type of the learning library: double or float")
+option(FIDO_WITH_FILESYSTEM "Build save(path)/load(path); OFF for boards without a file system"
+       ${fido_filesystem_default})
+set(FIDO_SCALAR "${fido_scalar_default}" CACHE STRING
+    "Internal scalar type of the learning library: double (hosts) or float (small FPUs)")
 set_property(CACHE FIDO_SCALAR PROPERTY STRINGS double float)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -29,6 +48,7 @@ add_library(fido
   src/nn/trainer.cpp
   src/persist/byte_io.cpp
   src/persist/model_format.cpp
+  $<$<BOOL:${FIDO_WITH_FILESYSTEM}>:src/persist/model_file.cpp>
   src/persist/nn_io.cpp
   src/persist/replay_io.cpp
   src/rl/action_selection.cpp
@@ -54,6 +74,14 @@ if(FIDO_SCALAR STREQUAL "float")
   target_compile_definitions(fido PUBLIC FIDO_SCALAR_FLOAT)
 elseif(NOT FIDO_SCALAR STREQUAL "double")
   message(FATAL_ERROR "FIDO_SCALAR must be double or float, not '${FIDO_SCALAR}'")
+endif()
+if(NOT FIDO_WITH_FILESYSTEM)
+  # Leaves out the save/load(path) declarations (byte persistence remains) for every consumer.
+  target_compile_definitions(fido PUBLIC FIDO_NO_FILESYSTEM)
+  if(FIDO_BUILD_TESTS OR FIDO_BUILD_TOOLS)
+    message(FATAL_ERROR "FIDO_WITH_FILESYSTEM=OFF builds the library only: "
+                        "set FIDO_BUILD_TESTS=OFF and FIDO_BUILD_TOOLS=OFF")
+  endif()
 endif()
 fido_set_warnings(fido)
 
@@ -126,6 +154,9 @@ if(FIDO_BUILD_TOOLS)
   add_subdirectory(src/cli)
 endif()
 
+if(FIDO_BOARD)
+  add_subdirectory(boards/${FIDO_BOARD})
+endif()
 if(FIDO_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()

@@ -21,7 +21,9 @@
 
 #include <cstddef>
 #include <cstdint>
+#if !defined(FIDO_NO_FILESYSTEM)
 #include <filesystem>
+#endif
 #include <memory>
 #include <span>
 #include <string>
@@ -134,8 +136,10 @@ class ControlSystem final : public Learner {
   // ModelError on I/O failure; load() and from_bytes() throw ModelError for a missing, truncated,
   // corrupted, foreign or newer-version model, with a message naming the file ("<memory>" for
   // bytes) and the problem.
+#if !defined(FIDO_NO_FILESYSTEM)  // CMake option FIDO_WITH_FILESYSTEM (default ON)
   void save(const std::filesystem::path& file) const;
   static ControlSystem load(const std::filesystem::path& file);
+#endif
   std::vector<std::uint8_t> to_bytes() const;
   static ControlSystem from_bytes(std::span<const std::uint8_t> bytes);
 

@@ -8,7 +8,9 @@
 
 #include <cstddef>
 #include <cstdint>
+#if !defined(FIDO_NO_FILESYSTEM)
 #include <filesystem>
+#endif
 #include <memory>
 #include <span>
 #include <string>
@@ -73,8 +75,10 @@ class DiscreteQLearner final : public Learner {
   const DiscreteQLearnerConfig& config() const;
 
   // The same model format and guarantees as ControlSystem.
+#if !defined(FIDO_NO_FILESYSTEM)  // CMake option FIDO_WITH_FILESYSTEM (default ON)
   void save(const std::filesystem::path& file) const;
   static DiscreteQLearner load(const std::filesystem::path& file);
+#endif
   std::vector<std::uint8_t> to_bytes() const;
   static DiscreteQLearner from_bytes(std::span<const std::uint8_t> bytes);
 

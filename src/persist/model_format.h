@@ -12,7 +12,9 @@
 #pragma once
 
 #include <cstdint>
+#if !defined(FIDO_NO_FILESYSTEM)
 #include <filesystem>
+#endif
 #include <span>
 #include <string>
 #include <vector>
@@ -31,10 +33,12 @@ std::vector<std::uint8_t> frame_model(ModelKind kind, std::span<const std::uint8
 std::span<const std::uint8_t> unframe_model(std::span<const std::uint8_t> bytes, ModelKind kind,
                                             const std::string& source);
 
+#if !defined(FIDO_NO_FILESYSTEM)  // CMake option FIDO_WITH_FILESYSTEM; model_file.cpp
 // Writes to "<file>.tmp-<pid>-<n>" in the same folder, flushes it to disk and renames it over `file`,
 // so a crash leaves either the old model or the new one. Throws ModelError on failure.
 void write_file_atomically(const std::filesystem::path& file, std::span<const std::uint8_t> bytes);
 // Reads a whole file. Throws ModelError naming the file when it cannot.
 std::vector<std::uint8_t> read_file(const std::filesystem::path& file);
+#endif
 
 }  // namespace fido::persist

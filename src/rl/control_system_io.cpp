@@ -204,6 +204,7 @@ ControlSystem ControlSystem::from_bytes(std::span<const std::uint8_t> bytes) {
   return decode(bytes, "<memory>");
 }
 
+#if !defined(FIDO_NO_FILESYSTEM)
 void ControlSystem::save(const std::filesystem::path& file) const {
   persist::write_file_atomically(file, to_bytes());
 }
@@ -211,5 +212,7 @@ void ControlSystem::save(const std::filesystem::path& file) const {
 ControlSystem ControlSystem::load(const std::filesystem::path& file) {
   return decode(persist::read_file(file), file.string());
 }
+
+#endif
 
 }  // namespace fido

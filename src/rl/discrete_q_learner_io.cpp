@@ -133,6 +133,7 @@ DiscreteQLearner DiscreteQLearner::from_bytes(std::span<const std::uint8_t> byte
   return decode(bytes, "<memory>");
 }
 
+#if !defined(FIDO_NO_FILESYSTEM)
 void DiscreteQLearner::save(const std::filesystem::path& file) const {
   persist::write_file_atomically(file, to_bytes());
 }
@@ -140,5 +141,7 @@ void DiscreteQLearner::save(const std::filesystem::path& file) const {
 DiscreteQLearner DiscreteQLearner::load(const std::filesystem::path& file) {
   return decode(persist::read_file(file), file.string());
 }
+
+#endif
 
 }  // namespace fido
