@@ -17,9 +17,13 @@ namespace fido::persist {
 
 class ByteWriter {
  public:
-  explicit ByteWriter(std::vector<std::uint8_t>& out) : out_(out) {}
+  // Appends to `out`.
+  explicit ByteWriter(std::vector<std::uint8_t>& out) : out_(&out) {}
+  // Writes nothing and only counts (written()): sizes a buffer before the real pass, so that a
+  // small heap never holds a buffer's geometric growth.
+  ByteWriter() = default;
 
-  void u8(std::uint8_t v) { out_.push_back(v); }
+  void u8(std::uint8_t v) { put(v); }
   void u32(std::uint32_t v);
   void u64(std::uint64_t v);
   void f64(double v);
@@ -29,10 +33,20 @@ class ByteWriter {
   void sizes(std::span<const std::size_t> values);
   void vector(const Vector& v);  // length + entries as f64
   void matrix(const Matrix& m);  // rows, cols + column-major entries as f64
-  void bytes(std::span<const std::uint8_t> data) { out_.insert(out_.end(), data.begin(), data.end()); }
+  void bytes(std::span<const std::uint8_t> data) {
+    if (out_ != nullptr) out_->insert(out_->end(), data.begin(), data.end());
+    written_ += data.size();
+  }
+  // Bytes written (or counted) by this writer.
+  std::size_t written() const { return written_; }
 
  private:
-  std::vector<std::uint8_t>& out_;
+  void put(std::uint8_t v) {
+    if (out_ != nullptr) out_->push_back(v);
+    ++written_;
+  }
+  std::vector<std::uint8_t>* out_ = nullptr;
+  std::size_t written_ = 0;
 };
 
 class ByteReader {

@@ -1,7 +1,9 @@
 #include "persist/model_format.h"
 
+#include <algorithm>
 #include <array>
 
+#include "fido/assert.h"
 #include "fido/errors.h"
 #include "persist/byte_io.h"
 
@@ -10,8 +12,8 @@ namespace fido::persist {
 namespace {
 
 constexpr std::array<std::uint8_t, 8> kMagic = {0x89, 'F', 'I', 'D', 'O', '\r', '\n', 0x1a};
-constexpr std::size_t kHeaderBytes = 24;
-constexpr std::size_t kTrailerBytes = 4;
+constexpr std::size_t kHeaderBytes = kFrameHeaderBytes;
+constexpr std::size_t kTrailerBytes = kFrameTrailerBytes;
 
 constexpr std::array<std::uint32_t, 256> make_crc_table() {
   std::array<std::uint32_t, 256> table{};
@@ -52,6 +54,21 @@ std::vector<std::uint8_t> frame_model(ModelKind kind, std::span<const std::uint8
   w.bytes(payload);
   w.u32(crc32(out));
   return out;
+}
+
+void frame_model_in_place(ModelKind kind, std::vector<std::uint8_t>& buffer) {
+  FIDO_ASSERT(buffer.size() >= kHeaderBytes);
+  std::vector<std::uint8_t> header;
+  header.reserve(kHeaderBytes);
+  ByteWriter w(header);
+  w.bytes(kMagic);
+  w.u32(kFormatVersion);
+  w.u32(static_cast<std::uint32_t>(kind));
+  w.size(buffer.size() - kHeaderBytes);
+  std::copy(header.begin(), header.end(), buffer.begin());
+  const std::uint32_t crc = crc32(buffer);
+  ByteWriter trailer(buffer);
+  trailer.u32(crc);
 }
 
 std::span<const std::uint8_t> unframe_model(std::span<const std::uint8_t> bytes, ModelKind kind,

@@ -11,6 +11,7 @@
 // checksum mismatch, each with its own message, before it parses any of the payload.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #if !defined(FIDO_NO_FILESYSTEM)
 #include <filesystem>
@@ -22,6 +23,8 @@
 namespace fido::persist {
 
 inline constexpr std::uint32_t kFormatVersion = 1;
+inline constexpr std::size_t kFrameHeaderBytes = 24;  // magic, version, kind, payload size
+inline constexpr std::size_t kFrameTrailerBytes = 4;  // CRC-32
 
 enum class ModelKind : std::uint32_t { control_system = 1, discrete_q_learner = 2 };
 
@@ -29,6 +32,10 @@ std::uint32_t crc32(std::span<const std::uint8_t> data);
 
 // Wraps a payload in the container.
 std::vector<std::uint8_t> frame_model(ModelKind kind, std::span<const std::uint8_t> payload);
+// The same framing without a copy of the payload, for small heaps: `buffer` holds
+// kFrameHeaderBytes placeholder bytes followed by the payload. Fills in the header and appends the
+// checksum; the result equals frame_model(kind, payload).
+void frame_model_in_place(ModelKind kind, std::vector<std::uint8_t>& buffer);
 // Checks the container and returns the payload inside `bytes`. `source` names the file in errors.
 std::span<const std::uint8_t> unframe_model(std::span<const std::uint8_t> bytes, ModelKind kind,
                                             const std::string& source);

@@ -189,10 +189,18 @@ std::unique_ptr<ControlSystem::Impl> read_payload(ByteReader& r) {
 }  // namespace
 
 std::vector<std::uint8_t> ControlSystem::to_bytes() const {
-  std::vector<std::uint8_t> payload;
-  ByteWriter w(payload);
+  // A counting pass sizes the buffer exactly and the payload is framed in place, so the peak heap
+  // is the learner plus its bytes: what a microcontroller's budget must hold
+  // (docs/small-hardware.md), not a payload, its copy and the payload's geometric growth.
+  ByteWriter counter;
+  write_payload(counter, *impl_);
+  std::vector<std::uint8_t> bytes;
+  bytes.reserve(persist::kFrameHeaderBytes + counter.written() + persist::kFrameTrailerBytes);
+  bytes.resize(persist::kFrameHeaderBytes);
+  ByteWriter w(bytes);
   write_payload(w, *impl_);
-  return persist::frame_model(persist::ModelKind::control_system, payload);
+  persist::frame_model_in_place(persist::ModelKind::control_system, bytes);
+  return bytes;
 }
 
 ControlSystem ControlSystem::decode(std::span<const std::uint8_t> bytes, const std::string& source) {

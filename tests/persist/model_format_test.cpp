@@ -106,6 +106,37 @@ TEST(ModelFormat, FrameUnframeRoundTrips) {
   }
 }
 
+// to_bytes() frames in place to keep a microcontroller's peak heap at the learner plus its bytes;
+// the result must be the very bytes frame_model() gives.
+TEST(ModelFormat, FramingInPlaceEqualsFraming) {
+  for (std::size_t n : {0u, 1u, 7u, 1000u}) {
+    std::vector<std::uint8_t> payload(n);
+    for (std::size_t i = 0; i < n; ++i) payload[i] = static_cast<std::uint8_t>(i * 37 + 11);
+    std::vector<std::uint8_t> buffer(kFrameHeaderBytes, 0xAB);
+    buffer.insert(buffer.end(), payload.begin(), payload.end());
+    frame_model_in_place(ModelKind::control_system, buffer);
+    EXPECT_EQ(buffer, frame_model(ModelKind::control_system, payload)) << n << " bytes";
+  }
+}
+
+// The counting writer sizes exactly what the real pass writes.
+TEST(ModelFormat, CountingWriterCountsWhatTheWriterWrites) {
+  std::vector<std::uint8_t> bytes;
+  ByteWriter real(bytes);
+  ByteWriter counter;
+  for (ByteWriter* w : {&real, &counter}) {
+    w->u8(1);
+    w->u32(2);
+    w->f64(3.5);
+    w->doubles(std::vector<double>{1.0, 2.0});
+    w->vector(Vector::Ones(3));
+    w->matrix(Matrix::Zero(2, 3));
+    w->bytes(std::vector<std::uint8_t>(5, 9));
+  }
+  EXPECT_EQ(counter.written(), bytes.size());
+  EXPECT_EQ(real.written(), bytes.size());
+}
+
 TEST(ModelFormat, HeaderFollowsTheDocumentedLayout) {
   const auto payload = random_payload(10, 3);
   const auto framed = frame_model(ModelKind::discrete_q_learner, payload);
