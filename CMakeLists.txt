@@ -16,10 +16,12 @@ if(FIDO_BOARD)
   set(fido_host_default OFF)
   set(fido_scalar_default float)
   set(fido_filesystem_default OFF)
+  set(fido_host_pic OFF)
 else()
   set(fido_host_default ${PROJECT_IS_TOP_LEVEL})
   set(fido_scalar_default double)
   set(fido_filesystem_default ON)
+  set(fido_host_pic ON)
 endif()
 
 option(FIDO_BUILD_TESTS "Build the unit tests" ${fido_host_default})
@@ -58,6 +60,7 @@ add_library(fido
   src/rl/control_system_io.cpp
   src/rl/discrete_q_learner.cpp
   src/rl/discrete_q_learner_io.cpp
+  src/rl/memory_bound.cpp
   src/rl/replay_memory.cpp
   src/rl/wire_fit_q.cpp
   src/rl/wire_fitting.cpp
@@ -65,7 +68,9 @@ add_library(fido
 )
 add_library(fido::fido ALIAS fido)
 target_compile_features(fido PUBLIC cxx_std_20)
-set_target_properties(fido PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)
+# Position-independent on hosts (so that fido links into shared libraries); not on a board, whose
+# linker script has no GOT to fill in.
+set_target_properties(fido PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ${fido_host_pic})
 target_include_directories(fido
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -108,7 +113,7 @@ add_library(fido_sim
   src/sim/world.cpp
 )
 add_library(fido::sim ALIAS fido_sim)
-set_target_properties(fido_sim PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON
+set_target_properties(fido_sim PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ${fido_host_pic}
                       EXPORT_NAME sim)
 target_include_directories(fido_sim
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>

@@ -151,4 +151,12 @@ class ControlSystem final : public Learner {
   std::unique_ptr<Impl> impl_;
 };
 
+// An upper bound, in bytes, on the heap a ControlSystem built from `config` holds at any moment
+// (including the architecture step's candidate model and the action a call returns), for sizing
+// a microcontroller's heap. It counts every allocation at the largest shape the architecture
+// search allows (max_hidden, max_wires), plus 32 bytes of allocator overhead per block; it does
+// not include the allocator's fragmentation. docs/small-hardware.md gives the formula and
+// measured figures. Throws std::invalid_argument when the config is invalid.
+std::size_t memory_bound(const ControlSystemConfig& config);
+
 }  // namespace fido
