@@ -52,11 +52,18 @@ class Rng {
   }
 
   // Standard normal by Box-Muller (no cached second value, so the state stays four words).
-  double normal() {
-    double u1 = uniform();
-    if (u1 < 1e-300) u1 = 1e-300;
-    const double u2 = uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+  double normal() { return normal_in<double>(); }
+
+  // The same draw with Box-Muller's log, sqrt and cos computed in T (double or float): float
+  // builds use it so that a single-precision FPU does not emulate double log and cos (thousands
+  // of instructions each on a Cortex-M4F). normal_in<double>() is normal(), bit for bit.
+  template <class T>
+  T normal_in() {
+    T u1 = static_cast<T>(uniform());
+    const T smallest = sizeof(T) == sizeof(float) ? T(1e-30f) : T(1e-300);
+    if (u1 < smallest) u1 = smallest;
+    const T u2 = static_cast<T>(uniform());
+    return std::sqrt(T(-2) * std::log(u1)) * std::cos(static_cast<T>(6.283185307179586) * u2);
   }
 
   bool coin() { return (next_u64() >> 63) != 0; }

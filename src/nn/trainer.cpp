@@ -47,9 +47,11 @@ void Trainer::step(Parameters& params, const Parameters& gradient, Parameters* a
   ++steps_;
   const auto lr = static_cast<Scalar>(config_.learning_rate);
   const auto eps = static_cast<Scalar>(config_.epsilon);
-  const auto t = static_cast<double>(steps_);
-  const auto adam_c1 = static_cast<Scalar>(1.0 - std::pow(config_.beta1, t));
-  const auto adam_c2 = static_cast<Scalar>(1.0 - std::pow(config_.beta2, t));
+  // Adam's bias corrections, in the scalar's precision: a float build on a single-precision FPU
+  // would otherwise emulate two double pow() per step (double builds are unchanged).
+  const auto t = static_cast<Scalar>(steps_);
+  const Scalar adam_c1 = Scalar(1) - std::pow(static_cast<Scalar>(config_.beta1), t);
+  const Scalar adam_c2 = Scalar(1) - std::pow(static_cast<Scalar>(config_.beta2), t);
 
   // One elementwise rule for weights and biases alike: `p` parameters, `g` gradient, `a`/`b` the
   // two state arrays, `d` receives the change made to `p`.

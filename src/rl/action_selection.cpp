@@ -30,7 +30,7 @@ const Vector& BoltzmannSelector::select(const Eigen::Ref<const Matrix>& wires,
   const auto best = static_cast<Eigen::Index>(WireFitter::best_wire(wires));
   for (std::size_t l = 0; l < config.local; ++l, ++c) {
     for (Eigen::Index d = 0; d < dims; ++d) {
-      const Scalar v = candidates_(d, best) + config.local_spread * static_cast<Scalar>(rng.normal());
+      const Scalar v = candidates_(d, best) + config.local_spread * rng.normal_in<Scalar>();
       candidates_(d, c) = std::fmin(Scalar(1), std::fmax(Scalar(-1), v));
     }
   }

@@ -16,7 +16,7 @@ namespace fido::rl {
 struct CandidateConfig {
   std::size_t random = 8;   // uniform draws from [-1, 1]^dims
   std::size_t local = 4;    // perturbations of the best wire
-  Scalar local_spread = 0.15;
+  Scalar local_spread = Scalar(0.15);
 };
 
 // The best wire's action, clamped to [-1, 1]: the greedy action.

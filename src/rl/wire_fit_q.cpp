@@ -16,7 +16,7 @@ constexpr Scalar kMaxWireMove = 0.25;
 
 // Output weights start this much smaller than Glorot's when the wires are spread, so that the
 // initial wires sit at their spread positions whatever the state.
-constexpr Scalar kSpreadOutputScale = 0.1;
+constexpr Scalar kSpreadOutputScale = Scalar(0.1);
 
 bool is_prime(std::size_t n) {
   for (std::size_t f = 2; f * f <= n; ++f) {

@@ -19,8 +19,8 @@
 namespace fido::rl {
 
 struct QUpdateConfig {
-  Scalar learning_rate = 0.95;  // α, Eq. 3
-  Scalar discount = 0.2;        // γ, Eq. 3
+  Scalar learning_rate = Scalar(0.95);  // α, Eq. 3
+  Scalar discount = Scalar(0.2);       // γ, Eq. 3
   std::size_t wire_steps = 8;   // gradient steps on Eq. 6
   Scalar wire_step_size = 0.5;         // for the q row
   Scalar wire_action_step_size = 0.5;  // for the action rows
