@@ -86,6 +86,11 @@ bool ByteReader::boolean() {
 
 std::size_t ByteReader::count(std::size_t item_bytes, std::string_view what) {
   const std::uint64_t n = u64();
+  // On a 32-bit target a 64-bit count would wrap in the cast below (2^32 became 0).
+  if (n > std::numeric_limits<std::size_t>::max()) {
+    fail(std::string(what) + " claims " + std::to_string(n) +
+         " items, more than this platform can address");
+  }
   if (item_bytes > 0 && n > remaining() / item_bytes) {
     fail(std::string(what) + " claims " + std::to_string(n) + " items, more than the " +
          std::to_string(remaining()) + " remaining bytes can hold");
