@@ -9,6 +9,13 @@ function(fido_test name)
   # Tests may reach internals (src/) to check the pieces one by one.
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
   fido_set_warnings(${name})
+  # Under an emulator (cross builds: CMAKE_CROSSCOMPILING_EMULATOR) child processes need it too,
+  # and time limits meant for native speed are scaled (qemu-arm is about 20x slower).
+  if(CMAKE_CROSSCOMPILING_EMULATOR)
+    list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " emulator)
+    target_compile_definitions(${name} PRIVATE "FIDO_TEST_EMULATOR=\"${emulator} \""
+                                               FIDO_TEST_TIME_SCALE=20)
+  endif()
   if(ARG_LABELS)
     gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
   else()

@@ -42,6 +42,9 @@ inline std::string run_isolated(F body, int timeout_s) {
   ::close(out[1]);
   // The pipe reaches end-of-file when the child exits, however it exits.
   std::string problem;
+#if defined(FIDO_TEST_TIME_SCALE)  // an emulated target: limits are for native speed
+  timeout_s *= FIDO_TEST_TIME_SCALE;
+#endif
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(timeout_s);
   for (;;) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(

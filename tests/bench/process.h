@@ -33,8 +33,13 @@ inline ProcessOutcome run_process(const std::string& binary, const std::string& 
                        ("fido_process_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path out = dir / "out.txt", err = dir / "err.txt";
+#if defined(FIDO_TEST_EMULATOR)
+  const std::string emulator = FIDO_TEST_EMULATOR;  // e.g. "qemu-arm -cpu arm1176 "
+#else
+  const std::string emulator;
+#endif
   const std::string command =
-      "'" + binary + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "' </dev/null";
+      emulator + "'" + binary + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "' </dev/null";
   const int status = std::system(command.c_str());
   ProcessOutcome o;
   o.code = status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
