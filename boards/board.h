@@ -1,5 +1,6 @@
-// Board support for the Arm MPS2+ AN386 (Cortex-M4F) under QEMU: instruction counting, heap
-// accounting and exit. Startup (vector table, reset handler) is in startup.cpp.
+// What firmware needs from a board (boards/<name>/board.cpp implements it; boards/host/ is a stub
+// for running the same firmware code on a host, e.g. under callgrind): instruction counting, heap
+// accounting and exit. On the MPS2-AN386 startup (vector table, reset handler) is in startup.cpp.
 #pragma once
 
 #include <cstddef>

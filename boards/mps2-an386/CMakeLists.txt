@@ -1,7 +1,7 @@
 # Board support for the Arm MPS2+ AN386 (Cortex-M4F) under QEMU. Targets link fido_board to get
 # the startup code, the linker script, semihosting stdio and the heap accounting.
 add_library(fido_board STATIC startup.cpp board.cpp)
-target_include_directories(fido_board PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(fido_board PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_features(fido_board PUBLIC cxx_std_20)
 set(fido_board_ld ${CMAKE_CURRENT_SOURCE_DIR}/mps2-an386.ld)
 

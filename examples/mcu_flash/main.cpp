@@ -162,7 +162,7 @@ int report(const Figures& f, std::size_t heap_before) {
 int main() {
   board::start_instruction_counter();
   board::set_heap_limit(kHeapBudget);
-  std::printf("fido mcu_flash: Cortex-M4F, scalar %s, heap budget %u bytes\n",
+  std::printf("fido mcu_flash: scalar %s, heap budget %u bytes\n",
               sizeof(fido::Scalar) == 4 ? "float" : "double", static_cast<unsigned>(kHeapBudget));
   Figures f;
   try {
