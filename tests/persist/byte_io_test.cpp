@@ -200,9 +200,16 @@ TEST(ByteReader, CountMustFitInTheRemainingBytes) {
                        "one byte, none left");
   }
   {
-    // Items of no size (a dimension) may be any count.
-    const auto bytes = count_then_bytes(kHuge, 0);
-    EXPECT_EQ(ByteReader(bytes, "dims.fido").count(0, "dims"), static_cast<std::size_t>(kHuge));
+    // Items of no size (a dimension) may be any count the platform can address.
+    constexpr std::size_t kLargest = std::numeric_limits<std::size_t>::max();
+    const auto bytes = count_then_bytes(kLargest, 0);
+    EXPECT_EQ(ByteReader(bytes, "dims.fido").count(0, "dims"), kLargest);
+  }
+  if constexpr (std::numeric_limits<std::size_t>::max() < kHuge) {
+    // Regression (32-bit targets): a larger count used to wrap in the cast to size_t.
+    const auto bytes = count_then_bytes(std::uint64_t{1} << 32, 0);
+    expect_model_error([&] { ByteReader(bytes, "dims.fido").count(0, "dims"); }, "dims.fido",
+                       "2^32 on a 32-bit target");
   }
 }
 
