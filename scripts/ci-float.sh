@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# CI for the float build (FIDO_SCALAR=float, the microcontroller's scalar) on the host: builds
+# the library, tools and tests with the single-precision scalar and runs every test, learning ones
+# included (tolerances follow the scalar: tests/scalar_tolerance.h). The install test is left out:
+# it installs and consumes the default (double) library, which the main CI covers.
+# Environment: FIDO_JOBS (default 2).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+jobs=${FIDO_JOBS:-2}
+t0=$SECONDS
+cmake -S . -B build-float -DCMAKE_BUILD_TYPE=Release -DFIDO_SCALAR=float \
+      -DFIDO_BUILD_BENCHMARKS=OFF -DFIDO_BUILD_EXAMPLES=OFF >/dev/null
+cmake --build build-float -j "$jobs"
+ctest --test-dir build-float --output-on-failure -j "$jobs" -LE install
+echo "ci-float: $((SECONDS - t0)) s"
