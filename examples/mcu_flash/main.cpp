@@ -159,11 +159,27 @@ int report(const Figures& f, std::size_t heap_before) {
 
 }  // namespace
 
+namespace {
+
+// A loop of a known instruction count (2 per iteration: subs, bne), so the log shows that the
+// board's counter counts instructions (QEMU -icount shift=0). Hosts report 0.
+std::uint64_t calibration_count(std::uint32_t iterations) {
+  const std::uint64_t t0 = board::instructions();
+#if defined(__arm__)
+  __asm volatile("1: subs %0, %0, #1\n bne 1b" : "+r"(iterations) : : "cc");
+#endif
+  return board::instructions() - t0;
+}
+
+}  // namespace
+
 int main() {
   board::start_instruction_counter();
   board::set_heap_limit(kHeapBudget);
   std::printf("fido mcu_flash: scalar %s, heap budget %u bytes\n",
               sizeof(fido::Scalar) == 4 ? "float" : "double", static_cast<unsigned>(kHeapBudget));
+  std::printf("calibration_instructions %lu (a loop of 200000 instructions)\n",
+              static_cast<unsigned long>(calibration_count(100000)));
   Figures f;
   try {
     f.bound = fido::memory_bound(flash_config(kBaseSeed));
