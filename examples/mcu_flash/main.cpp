@@ -77,7 +77,8 @@ void run_one(std::uint64_t seed, Figures& f, std::size_t heap_before, bool round
   task.reset(seed);
   std::vector<double> state = task.observe();
   std::size_t solved_at = 0;
-  for (std::size_t i = 1; i <= kCap + kSteadyRewards && (solved_at == 0 ? i <= kCap : true); ++i) {
+  // Until solved (at most kCap iterations), then kSteadyRewards more.
+  for (std::size_t i = 1; solved_at == 0 ? i <= kCap : i <= solved_at + kSteadyRewards; ++i) {
     const std::uint64_t t0 = board::instructions();
     const std::vector<double> action = fido.choose_action(state);
     const std::uint64_t t1 = board::instructions();
@@ -91,7 +92,6 @@ void run_one(std::uint64_t seed, Figures& f, std::size_t heap_before, bool round
     if (solved_at == 0) f.reward_learning.add(t3 - t2);
     state = std::move(next);
     if (solved_at == 0 && task.solved(fido)) solved_at = i;
-    if (solved_at != 0 && i >= solved_at + kSteadyRewards) break;
   }
   f.iterations.push_back(solved_at);
   f.learner_heap = std::max(f.learner_heap, board::heap_high_water() - heap_before);

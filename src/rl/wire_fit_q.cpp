@@ -100,10 +100,14 @@ void WireFitQ::descend_wires(const Eigen::Ref<const Vector>& action, Scalar targ
   }
 }
 
-void WireFitQ::fit_network(const Eigen::Ref<const Vector>& state, const Matrix& target_wires) {
+void WireFitQ::fit_network(const Eigen::Ref<const Vector>& state, const Matrix& target_wires,
+                           bool state_forwarded) {
   const Eigen::Map<const Vector> target(target_wires.data(), target_wires.size());
   for (std::size_t step = 0; step < update_.network_steps; ++step) {
-    const Vector& out = net_.forward(state, ws_);
+    // The first step's forward pass is the one update() ran for the old wires (same weights, same
+    // state): reusing it gives the same numbers and saves a quarter of an update's passes.
+    const Vector& out = step == 0 && state_forwarded ? ws_.activations.back()
+                                                     : net_.forward(state, ws_);
     output_gradient_.noalias() = out - target;  // ∂/∂out of ½|out - target|²
     gradient_.zeros_like(net_.parameters());
     net_.backward(ws_, output_gradient_, gradient_);
@@ -130,7 +134,7 @@ double WireFitQ::update(const Eigen::Ref<const Vector>& state, const Eigen::Ref<
   new_wires_ = old_wires_;
   descend_wires(action, target, new_wires_);
   if (!new_wires_.allFinite()) return std::numeric_limits<double>::quiet_NaN();
-  fit_network(state, new_wires_);
+  fit_network(state, new_wires_, /*state_forwarded=*/true);  // ws_ still holds wires(state)
   return static_cast<double>((new_wires_ - old_wires_).squaredNorm() /
                              static_cast<Scalar>(new_wires_.size()));
 }

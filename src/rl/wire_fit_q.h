@@ -89,8 +89,10 @@ class WireFitQ {
  private:
   // Eq. 6: gradient descent on (target - Q(a))² over the wires, starting from `wires`.
   void descend_wires(const Eigen::Ref<const Vector>& action, Scalar target, Matrix& wires);
-  // Trains the network at `state` toward `target_wires` (flattened outputs).
-  void fit_network(const Eigen::Ref<const Vector>& state, const Matrix& target_wires);
+  // Trains the network at `state` toward `target_wires` (flattened outputs). `state_forwarded`:
+  // ws_ already holds the forward pass of `state` under the current weights.
+  void fit_network(const Eigen::Ref<const Vector>& state, const Matrix& target_wires,
+                   bool state_forwarded);
   void edit_shapes(const std::function<void(nn::Parameters&)>& edit);
 
   nn::Network net_;
