@@ -21,7 +21,9 @@
 
 #include <cstddef>
 #include <cstdint>
+#if !defined(FIDO_NO_FILESYSTEM)
 #include <filesystem>
+#endif
 #include <memory>
 #include <span>
 #include <string>
@@ -142,8 +144,10 @@ class ControlSystem final : public Learner {
   // ModelError on I/O failure; load() and from_bytes() throw ModelError for a missing, truncated,
   // corrupted, foreign or newer-version model, with a message naming the file ("<memory>" for
   // bytes) and the problem.
+#if !defined(FIDO_NO_FILESYSTEM)  // CMake option FIDO_WITH_FILESYSTEM (default ON)
   void save(const std::filesystem::path& file) const;
   static ControlSystem load(const std::filesystem::path& file);
+#endif
   std::vector<std::uint8_t> to_bytes() const;
   static ControlSystem from_bytes(std::span<const std::uint8_t> bytes);
 
@@ -154,5 +158,13 @@ class ControlSystem final : public Learner {
   static ControlSystem decode(std::span<const std::uint8_t> bytes, const std::string& source);
   std::unique_ptr<Impl> impl_;
 };
+
+// An upper bound, in bytes, on the heap a ControlSystem built from `config` holds at any moment
+// (including the architecture step's candidate model and the action a call returns), for sizing
+// a microcontroller's heap. It counts every allocation at the largest shape the architecture
+// search allows (max_hidden, max_wires), plus 32 bytes of allocator overhead per block; it does
+// not include the allocator's fragmentation. docs/small-hardware.md gives the formula and
+// measured figures. Throws std::invalid_argument when the config is invalid.
+std::size_t memory_bound(const ControlSystemConfig& config);
 
 }  // namespace fido

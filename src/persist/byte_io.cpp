@@ -10,11 +10,11 @@
 namespace fido::persist {
 
 void ByteWriter::u32(std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) out_.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  for (int i = 0; i < 4; ++i) put(static_cast<std::uint8_t>(v >> (8 * i)));
 }
 
 void ByteWriter::u64(std::uint64_t v) {
-  for (int i = 0; i < 8; ++i) out_.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  for (int i = 0; i < 8; ++i) put(static_cast<std::uint8_t>(v >> (8 * i)));
 }
 
 void ByteWriter::f64(double v) { u64(std::bit_cast<std::uint64_t>(v)); }
@@ -86,6 +86,11 @@ bool ByteReader::boolean() {
 
 std::size_t ByteReader::count(std::size_t item_bytes, std::string_view what) {
   const std::uint64_t n = u64();
+  // On a 32-bit target a 64-bit count would wrap in the cast below (2^32 became 0).
+  if (n > std::numeric_limits<std::size_t>::max()) {
+    fail(std::string(what) + " claims " + std::to_string(n) +
+         " items, more than this platform can address");
+  }
   if (item_bytes > 0 && n > remaining() / item_bytes) {
     fail(std::string(what) + " claims " + std::to_string(n) + " items, more than the " +
          std::to_string(remaining()) + " remaining bytes can hold");

@@ -19,8 +19,8 @@
 namespace fido::rl {
 
 struct QUpdateConfig {
-  Scalar learning_rate = 0.95;  // α, Eq. 3
-  Scalar discount = 0.2;        // γ, Eq. 3
+  Scalar learning_rate = Scalar(0.95);  // α, Eq. 3
+  Scalar discount = Scalar(0.2);       // γ, Eq. 3
   std::size_t wire_steps = 8;   // gradient steps on Eq. 6
   Scalar wire_step_size = 0.5;         // for the q row
   Scalar wire_action_step_size = 0.5;  // for the action rows
@@ -89,8 +89,10 @@ class WireFitQ {
  private:
   // Eq. 6: gradient descent on (target - Q(a))² over the wires, starting from `wires`.
   void descend_wires(const Eigen::Ref<const Vector>& action, Scalar target, Matrix& wires);
-  // Trains the network at `state` toward `target_wires` (flattened outputs).
-  void fit_network(const Eigen::Ref<const Vector>& state, const Matrix& target_wires);
+  // Trains the network at `state` toward `target_wires` (flattened outputs). `state_forwarded`:
+  // ws_ already holds the forward pass of `state` under the current weights.
+  void fit_network(const Eigen::Ref<const Vector>& state, const Matrix& target_wires,
+                   bool state_forwarded);
   void edit_shapes(const std::function<void(nn::Parameters&)>& edit);
 
   nn::Network net_;
