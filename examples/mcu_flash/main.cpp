@@ -167,6 +167,8 @@ std::uint64_t calibration_count(std::uint32_t iterations) {
   const std::uint64_t t0 = board::instructions();
 #if defined(__arm__)
   __asm volatile("1: subs %0, %0, #1\n bne 1b" : "+r"(iterations) : : "cc");
+#else
+  (void)iterations;
 #endif
   return board::instructions() - t0;
 }

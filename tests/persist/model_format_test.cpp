@@ -3,6 +3,8 @@
 #include "persist/model_format.h"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <unistd.h>
 
 #include <cstddef>
@@ -112,8 +114,9 @@ TEST(ModelFormat, FramingInPlaceEqualsFraming) {
   for (std::size_t n : {0u, 1u, 7u, 1000u}) {
     std::vector<std::uint8_t> payload(n);
     for (std::size_t i = 0; i < n; ++i) payload[i] = static_cast<std::uint8_t>(i * 37 + 11);
-    std::vector<std::uint8_t> buffer(kFrameHeaderBytes, 0xAB);
-    buffer.insert(buffer.end(), payload.begin(), payload.end());
+    // (Not insert(): GCC 12 warns falsely of -Warray-bounds on inserting an empty range.)
+    std::vector<std::uint8_t> buffer(kFrameHeaderBytes + n, 0xAB);
+    std::copy(payload.begin(), payload.end(), buffer.begin() + kFrameHeaderBytes);
     frame_model_in_place(ModelKind::control_system, buffer);
     EXPECT_EQ(buffer, frame_model(ModelKind::control_system, payload)) << n << " bytes";
   }
