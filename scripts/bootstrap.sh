@@ -17,16 +17,8 @@ packages=(build-essential cmake git pkg-config libeigen3-dev libgtest-dev libgmo
 # The browser test runs on Node.js; a machine that already has node (and npm with it) keeps it.
 command -v node >/dev/null 2>&1 || packages+=(nodejs)
 command -v npm >/dev/null 2>&1 || packages+=(npm)
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if ((${#missing[@]})); then
-  echo "bootstrap: installing ${missing[*]}"
-  export DEBIAN_FRONTEND=noninteractive
-  apt-get update -qq
-  apt-get install -y -qq --no-install-recommends "${missing[@]}"
-fi
+source scripts/install-packages.sh
+install_packages bootstrap "${packages[@]}"
 
 # playwright-core, pinned by tests/browser/package-lock.json (npm ci); it drives Debian's chromium.
 bash tests/browser/setup.sh

@@ -27,16 +27,8 @@ choose_budget=20000           # instructions per choose_action(), worst call
 packages=(build-essential cmake ninja-build libeigen3-dev libgtest-dev googletest libcli11-dev
           nlohmann-json3-dev g++-arm-linux-gnueabi qemu-user gcc-arm-none-eabi
           libstdc++-arm-none-eabi-newlib qemu-system-arm valgrind)
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if ((${#missing[@]})); then
-  echo "ci-arm: installing ${missing[*]}"
-  export DEBIAN_FRONTEND=noninteractive
-  apt-get update -qq
-  apt-get install -y -qq --no-install-recommends "${missing[@]}"
-fi
+source scripts/install-packages.sh
+install_packages ci-arm "${packages[@]}"
 
 failures=()
 fail() { failures+=("$1"); echo "ci-arm: FAIL: $1"; }
