@@ -29,6 +29,15 @@ option(FIDO_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ${fid
 option(FIDO_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
 option(FIDO_BUILD_TOOLS "Build fido::bench and the fido program (needs CLI11 and nlohmann-json)"
        ${fido_host_default})
+# The training app needs cpp-httplib and libqrencode, which Debian ships for the host only: a
+# cross build (ARMv6) builds the fido program without `fido serve`.
+if(CMAKE_CROSSCOMPILING)
+  set(fido_serve_default OFF)
+else()
+  set(fido_serve_default ON)
+endif()
+option(FIDO_BUILD_SERVE "Build fido::serve and `fido serve` (needs cpp-httplib and libqrencode)"
+       ${fido_serve_default})
 option(FIDO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FIDO_WERROR "Treat warnings as errors" OFF)
 option(FIDO_WITH_FILESYSTEM "Build save(path)/load(path); OFF for boards without a file system"
@@ -157,33 +166,35 @@ if(FIDO_BUILD_TOOLS)
                         Threads::Threads)
   fido_set_warnings(fido_bench)
 
-  # fido::serve: the training app's session, HTTP server and embedded page (docs/protocol.md).
-  find_package(PkgConfig REQUIRED)
-  pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-  file(GLOB fido_web_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/web/*)
-  list(SORT fido_web_files)
-  string(REPLACE ";" "|" fido_web_list "${fido_web_files}")
-  set(fido_web_cpp ${PROJECT_BINARY_DIR}/generated/web_assets.cpp)
-  add_custom_command(OUTPUT ${fido_web_cpp}
-    COMMAND ${CMAKE_COMMAND} -DOUTPUT=${fido_web_cpp} "-DFILES=${fido_web_list}"
-            -P ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
-    DEPENDS ${fido_web_files} ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
-    COMMENT "Embedding web/ into the fido program"
-    VERBATIM)
-  add_library(fido_serve
-    src/serve/http_server.cpp
-    src/serve/model_saver.cpp
-    src/serve/sim_robot.cpp
-    src/serve/status_json.cpp
-    src/serve/training_session.cpp
-    ${fido_web_cpp}
-  )
-  add_library(fido::serve ALIAS fido_serve)
-  set_target_properties(fido_serve PROPERTIES CXX_EXTENSIONS OFF)
-  target_include_directories(fido_serve PRIVATE ${PROJECT_SOURCE_DIR}/src/serve)
-  target_link_libraries(fido_serve PUBLIC fido::fido fido::sim
-                        PRIVATE nlohmann_json::nlohmann_json PkgConfig::HTTPLIB Threads::Threads)
-  fido_set_warnings(fido_serve)
+  if(FIDO_BUILD_SERVE)
+    # fido::serve: the training app's session, HTTP server and embedded page (docs/protocol.md).
+    find_package(PkgConfig REQUIRED)
+    pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+    file(GLOB fido_web_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/web/*)
+    list(SORT fido_web_files)
+    string(REPLACE ";" "|" fido_web_list "${fido_web_files}")
+    set(fido_web_cpp ${PROJECT_BINARY_DIR}/generated/web_assets.cpp)
+    add_custom_command(OUTPUT ${fido_web_cpp}
+      COMMAND ${CMAKE_COMMAND} -DOUTPUT=${fido_web_cpp} "-DFILES=${fido_web_list}"
+              -P ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
+      DEPENDS ${fido_web_files} ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
+      COMMENT "Embedding web/ into the fido program"
+      VERBATIM)
+    add_library(fido_serve
+      src/serve/http_server.cpp
+      src/serve/model_saver.cpp
+      src/serve/sim_robot.cpp
+      src/serve/status_json.cpp
+      src/serve/training_session.cpp
+      ${fido_web_cpp}
+    )
+    add_library(fido::serve ALIAS fido_serve)
+    set_target_properties(fido_serve PROPERTIES CXX_EXTENSIONS OFF)
+    target_include_directories(fido_serve PRIVATE ${PROJECT_SOURCE_DIR}/src/serve)
+    target_link_libraries(fido_serve PUBLIC fido::fido fido::sim
+                          PRIVATE nlohmann_json::nlohmann_json PkgConfig::HTTPLIB Threads::Threads)
+    fido_set_warnings(fido_serve)
+  endif()
 
   add_subdirectory(src/cli)
 endif()
