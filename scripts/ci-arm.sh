@@ -21,7 +21,7 @@ t0=$SECONDS
 # Budgets (docs/small-hardware.md, "Running on small hardware").
 heap_budget=65536             # bytes of heap for Flash on the MCU
 core_code_budget=$((96 * 1024))  # bytes: the core library's code in the firmware
-reward_budget=1700000         # instructions per reward(), mean while learning
+reward_budget=1700000         # instructions per reward(), every call (the worst one)
 choose_budget=20000           # instructions per choose_action(), worst call
 
 packages=(build-essential cmake ninja-build libeigen3-dev libgtest-dev googletest libcli11-dev
@@ -138,8 +138,11 @@ check() {  # name value limit
 }
 check heap_high_water_bytes "$(figure heap_high_water_bytes)" "$heap_budget"
 check core_code_bytes "$core_code" "$core_code_budget"
-check reward_instructions_mean_learning "$(figure reward_instructions_mean_learning)" "$reward_budget"
+check reward_instructions_max "$(figure reward_instructions_max)" "$reward_budget"
 check choose_action_instructions_max "$(figure choose_action_instructions_max)" "$choose_budget"
+echo "architecture steps (adapt_architecture, between control steps): $(figure architecture_steps)" \
+     "calls, mean $(figure architecture_step_instructions_mean), worst" \
+     "$(figure architecture_step_instructions_max) instructions"
 learner=$(figure learner_heap_bytes)
 bound=$(figure memory_bound_bytes)
 check "learner_heap_bytes (<= memory_bound)" "$learner" "$bound"

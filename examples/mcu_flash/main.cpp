@@ -4,6 +4,8 @@
 // For each of kRuns seeds it trains until the greedy policy passes BENCHMARK.md's predicate (the
 // same FlashTask and predicate as `fido bench --task flash`), then keeps training for
 // kSteadyRewards more rewards so that the costs include architecture steps (every 100 rewards).
+// The architecture steps run between control steps (adapt_architecture()), not inside reward():
+// one takes several times a reward's budget, which a control loop cannot wait for.
 // It prints, through semihosting, one `key value` line per figure (scripts/ci-arm.sh parses them),
 // round-trips the model through to_bytes()/from_bytes() (the board has no file system), and exits
 // with 0 only when every run solved the task, the heap stayed within budget and within
@@ -45,6 +47,13 @@ fido::ControlSystemConfig flash_config(std::uint64_t seed) {
   c.seed = seed;
   c.max_hidden = 16;
   c.max_wires = 8;
+  // The firmware takes the architecture steps itself, between control steps, every
+  // architecture_interval rewards: the same steps at the same points (tests/api checks that the
+  // results are identical), but outside the reward() call whose latency the loop depends on.
+  c.architecture_search = false;
+  // At most 32 replays per reward (default 64), so that every reward() call, not only the mean,
+  // stays within the 1.7 M-instruction budget once the model has grown to its ceilings.
+  c.replay_max = 32;
   return c;
 }
 
@@ -60,6 +69,7 @@ struct CallCost {
 
 struct Figures {
   CallCost choose, reward, reward_learning;  // reward_learning: until solved
+  CallCost architecture;                     // adapt_architecture(), between control steps
   std::vector<std::size_t> iterations;       // per run; 0 = not solved within kCap
   std::size_t learner_heap = 0;  // training's high-water mark minus what was in use before
   std::size_t heap_to_bytes = 0;  // the same, once to_bytes() has run (learner + its bytes)
@@ -90,6 +100,11 @@ void run_one(std::uint64_t seed, Figures& f, std::size_t heap_before, bool round
     f.choose.add(t1 - t0);
     f.reward.add(t3 - t2);
     if (solved_at == 0) f.reward_learning.add(t3 - t2);
+    if (i % fido.config().architecture_interval == 0) {
+      const std::uint64_t t4 = board::instructions();
+      fido.adapt_architecture();
+      f.architecture.add(board::instructions() - t4);
+    }
     state = std::move(next);
     if (solved_at == 0 && task.solved(fido)) solved_at = i;
   }
@@ -134,6 +149,11 @@ int report(const Figures& f, std::size_t heap_before) {
   std::printf("reward_instructions_mean %lu\n", static_cast<unsigned long>(f.reward.mean()));
   std::printf("reward_instructions_max %lu\n", static_cast<unsigned long>(f.reward.max));
   std::printf("calls %lu\n", static_cast<unsigned long>(f.reward.calls));
+  std::printf("architecture_step_instructions_mean %lu\n",
+              static_cast<unsigned long>(f.architecture.mean()));
+  std::printf("architecture_step_instructions_max %lu\n",
+              static_cast<unsigned long>(f.architecture.max));
+  std::printf("architecture_steps %lu\n", static_cast<unsigned long>(f.architecture.calls));
   std::printf("bytes_round_trip %s\n", f.bytes_round_trip ? "ok" : "FAILED");
 
   int status = 0;

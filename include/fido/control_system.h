@@ -132,6 +132,15 @@ class ControlSystem final : public Learner {
   void reset() override;
   LearnerStats stats() const override;
 
+  // One architecture step now (SPSA over neurons and wires, Eq. 8-9; pruning by Eq. 10), whatever
+  // config().architecture_search says; true when the model's shape changed. With
+  // architecture_search on, reward() takes this step itself every architecture_interval rewards,
+  // which makes those calls several times slower. A program with a hard per-reward budget (a
+  // microcontroller's control loop) switches architecture_search off and calls this when it has
+  // time, e.g. between trials. Needs spsa_sample experiences in the replay memory; does nothing
+  // (false) before.
+  bool adapt_architecture();
+
   // §3.2: mean squared difference between the wires before and after the last update.
   double uncertainty() const;
   // Eq. 7 temperature now in use.
@@ -162,7 +171,9 @@ class ControlSystem final : public Learner {
 // An upper bound, in bytes, on the heap a ControlSystem built from `config` holds at any moment
 // (including the architecture step's candidate model and the action a call returns), for sizing
 // a microcontroller's heap. It counts every allocation at the largest shape the architecture
-// search allows (max_hidden, max_wires), plus 32 bytes of allocator overhead per block; it does
+// search allows (max_hidden, max_wires; also with architecture_search off when the replay memory
+// is on, since adapt_architecture() can still grow the model), plus 32 bytes of allocator
+// overhead per block; it does
 // not include the allocator's fragmentation. docs/small-hardware.md gives the formula and
 // measured figures. Throws std::invalid_argument when the config is invalid.
 std::size_t memory_bound(const ControlSystemConfig& config);

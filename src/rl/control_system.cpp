@@ -194,9 +194,17 @@ void ControlSystem::Impl::learn_from(const Vector& state, const Vector& action, 
     replay.push(state, action, r, next_state_buffer);  // J's sample
   }
   if (config.architecture_search && rewards % config.architecture_interval == 0) {
-    if (search.step(model, replay, rng, spsa)) ++architecture_changes;
+    architecture_step();
   }
 }
+
+bool ControlSystem::Impl::architecture_step() {
+  const bool changed = search.step(model, replay, rng, spsa);
+  if (changed) ++architecture_changes;
+  return changed;
+}
+
+bool ControlSystem::adapt_architecture() { return impl_->architecture_step(); }
 
 void ControlSystem::reset() {
   ControlSystemConfig config = impl_->config;

@@ -50,6 +50,8 @@ struct ControlSystem::Impl {
   // One reward's learning (Eq. 3-6, replay, architecture steps) from an experience whose next
   // state is in next_state_buffer.
   void learn_from(const Vector& state, const Vector& action, Scalar reward);
+  // SPSA (Eq. 8-9) and pruning (Eq. 10) once; true when the shape changed.
+  bool architecture_step();
   std::size_t replays_for_uncertainty() const;
   void replay_experiences();
 };

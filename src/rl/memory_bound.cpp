@@ -44,9 +44,15 @@ struct LargestShape {
   }
 };
 
+// The architecture can change when reward() takes architecture steps, and also when the program
+// calls adapt_architecture() itself, which works whenever the replay memory holds experiences.
+bool architecture_may_change(const ControlSystemConfig& c) {
+  return c.architecture_search || c.experience_replay;
+}
+
 LargestShape largest_shape(const ControlSystemConfig& c) {
   LargestShape s{c.state_dims, c.action_dims(), c.initial_wires(), c.hidden_layers};
-  if (c.architecture_search) {
+  if (architecture_may_change(c)) {
     s.wires = std::max(s.wires, c.max_wires);
     for (std::size_t& h : s.hidden) h = std::max(h, c.max_hidden);
   }
@@ -130,7 +136,7 @@ std::size_t memory_bound(const ControlSystemConfig& config) {
   // shuffled ages and the two halves, and one more parameter-shaped array for the moment a shape
   // edit holds a resized copy next to the old one.
   // (ArchitectureSearch::step does nothing while the memory cannot hold a sample.)
-  if (config.architecture_search && C >= config.spsa_sample && config.spsa_sample >= 2) {
+  if (architecture_may_change(config) && C >= config.spsa_sample && config.spsa_sample >= 2) {
     wire_fit_q(t, s);
     workspace(t, s);
     t.block(C * sizeof(std::size_t));

@@ -811,3 +811,40 @@ TEST(ControlSystemLearn, KeepsThePendingAction) {
   EXPECT_NO_THROW(cs.reward(0.5, {0.0, 0.0}));
   EXPECT_EQ(cs.stats().rewards, 2u);
 }
+
+// ------------------------------------------------------------------------------------------------
+// adapt_architecture(): the architecture step outside reward()
+
+// A learner that takes its architecture steps itself, right after every architecture_interval-th
+// reward, learns exactly what one that lets reward() take them does.
+TEST(ControlSystemAdaptArchitecture, DeferredStepsMatchTheStepsInsideReward) {
+  fido::ControlSystemConfig inside = small_config(3);
+  inside.architecture_interval = 20;
+  fido::ControlSystemConfig deferred = inside;
+  deferred.architecture_search = false;
+  fido::ControlSystem a(inside), b(deferred);
+  fido::Rng env(9);
+  for (int i = 1; i <= 120; ++i) {
+    const std::vector<double> s = random_state(env, 2), next = random_state(env, 2);
+    const double r = env.uniform(-1.0, 1.0);
+    a.choose_action(s);
+    b.choose_action(s);
+    a.reward(r, next);
+    b.reward(r, next);
+    if (i % 20 == 0) b.adapt_architecture();
+  }
+  EXPECT_EQ(a.stats().hidden_neurons, b.stats().hidden_neurons);
+  EXPECT_EQ(a.stats().wires, b.stats().wires);
+  EXPECT_EQ(a.stats().architecture_changes, b.stats().architecture_changes);
+  EXPECT_GT(a.stats().architecture_changes, 0u) << "the test needs the shape to change";
+  for (double x : {-0.8, -0.2, 0.3, 0.9}) {
+    EXPECT_EQ(bits(a.best_action({x, -x})), bits(b.best_action({x, -x}))) << x;
+  }
+}
+
+TEST(ControlSystemAdaptArchitecture, DoesNothingBeforeTheMemoryHoldsASample) {
+  fido::ControlSystem cs(small_config());
+  const auto before = cs.to_bytes();
+  EXPECT_FALSE(cs.adapt_architecture());
+  EXPECT_EQ(cs.to_bytes(), before);
+}
