@@ -168,7 +168,8 @@ int report(const Figures& f, std::size_t heap_before) {
                 static_cast<unsigned>(f.learner_heap), static_cast<unsigned>(f.bound));
     status = 1;
   }
-  if (heap_before + f.bound > kHeapBudget) {
+  // (A host stub board counts no heap: its double-precision bound says nothing of the MCU's.)
+  if (board::heap_capacity() != 0 && heap_before + f.bound > kHeapBudget) {
     std::printf("FAIL: memory_bound (%u bytes) does not fit the budget beside stdio's %u bytes\n",
                 static_cast<unsigned>(f.bound), static_cast<unsigned>(heap_before));
     status = 1;

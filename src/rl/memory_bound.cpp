@@ -120,7 +120,8 @@ std::size_t memory_bound(const ControlSystemConfig& config) {
   t.scalars(A * C);
   t.scalars(S * C);
   t.scalars(C);
-  for (std::size_t n : {S, A, S, S, S, A}) t.scalars(n);  // pending, buffers, query
+  // pending state and action, state and next-state buffers, learn()'s experience copies, query
+  for (std::size_t n : {S, A, S, S, S, A, S, A}) t.scalars(n);
   workspace(t, s);                                        // query workspace
   t.block(grown_capacity(A) * sizeof(double));            // action_centre
   t.block(grown_capacity(A) * sizeof(double));            // action_half_width
