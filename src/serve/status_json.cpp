@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "fido/sim/benchmark_tasks.h"
+
 namespace fido::serve {
 namespace {
 
@@ -14,7 +16,7 @@ json optional_to_json(const std::optional<T>& value) {
 
 json point(sim::Vec2 p) { return json{{"x", p.x}, {"y", p.y}}; }
 
-constexpr double kRobotRadius = 40.0;   // px: half the wheelbase, as render_svg draws it
+constexpr double kRobotRadius = sim::kWheelbase / 2;  // px, as render_svg draws the body
 constexpr double kArenaRadius = 800.0;  // px: float and drive targets lie within 768
 
 json view_of(const sim::World& world, const std::string& task) {

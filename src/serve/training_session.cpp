@@ -145,7 +145,6 @@ struct TrainingSession::State {
           robot->act(action);
           rewarded_state = state;
           rewarded_action = action;
-          has_pending_action = true;
           holding = false;
           ++actions;
           ++actions_since_reward;
@@ -156,6 +155,11 @@ struct TrainingSession::State {
     } catch (const std::exception& e) {
       fail(e.what());
     }
+  }
+
+  void forget_rewarded_action() {
+    rewarded_state.clear();
+    rewarded_action.clear();
   }
 
   // Train mode, waiting for a reward: the robot outputs its stop action, once.
@@ -200,7 +204,7 @@ struct TrainingSession::State {
       throw CommandRefused("rewards apply in train mode only; the mode is " +
                            std::string(to_string(mode)));
     }
-    if (!has_pending_action) throw CommandRefused("no action to reward yet");
+    if (rewarded_state.empty()) throw CommandRefused("no action to reward yet");
     try {
       apply_reward(r);
     } catch (const std::exception& e) {
@@ -217,7 +221,7 @@ struct TrainingSession::State {
     }
     if (m != Mode::paused) fault.reset();
     // A reward after this applies to an action taken after it.
-    has_pending_action = false;
+    forget_rewarded_action();
     actions_since_reward = 0;
     holding = false;
     if (m == Mode::paused) robot->stop();
@@ -236,14 +240,14 @@ struct TrainingSession::State {
     } catch (const std::exception& e) {
       throw CommandRefused(e.what());
     }
-    has_pending_action = false;
+    forget_rewarded_action();
     actions_since_reward = 0;
   }
 
   void do_reset() {
     learner.reset();
     robot->restart();
-    has_pending_action = false;
+    forget_rewarded_action();
     actions_since_reward = 0;
     holding = false;
     last_reward.reset();
@@ -357,7 +361,6 @@ struct TrainingSession::State {
   Mode mode = Mode::paused;
   std::uint64_t actions = 0;
   std::size_t actions_since_reward = 0;
-  bool has_pending_action = false;
   bool holding = false;
   bool world_changed = true;
   std::optional<double> last_reward;
@@ -365,7 +368,9 @@ struct TrainingSession::State {
   std::optional<std::string> save_error;
   std::optional<std::uint64_t> saved_rewards;
   std::vector<double> state, action;
-  std::vector<double> rewarded_state, rewarded_action;  // the last train action and its state
+  // The last train action and its state: what a reward applies to. Empty before the first train
+  // action, and again after a mode change, a load or a reset.
+  std::vector<double> rewarded_state, rewarded_action;
 
   // The command queue.
   std::mutex queue_mutex;
