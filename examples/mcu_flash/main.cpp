@@ -51,8 +51,9 @@ fido::ControlSystemConfig flash_config(std::uint64_t seed) {
   // architecture_interval rewards: the same steps at the same points (tests/api checks that the
   // results are identical), but outside the reward() call whose latency the loop depends on.
   c.architecture_search = false;
-  // At most 32 replays per reward (default 64), so that every reward() call, not only the mean,
-  // stays within the 1.7 M-instruction budget once the model has grown to its ceilings.
+  // 16 to 32 replays per reward (default 48 to 96), so that every reward() call, not only the
+  // mean, stays within the 1.7 M-instruction budget once the model has grown to its ceilings.
+  c.replay_min = 16;
   c.replay_max = 32;
   return c;
 }

@@ -79,8 +79,8 @@ struct ControlSystemConfig {
   double replay_half_life = 64.0;     // sampling weight halves every this many newer experiences
   // Replays per reward = clamp(replay_scale / uncertainty, replay_min, replay_max).
   double replay_scale = 0.01;
-  std::size_t replay_min = 16;
-  std::size_t replay_max = 64;
+  std::size_t replay_min = 48;
+  std::size_t replay_max = 96;
 
   // --- Dynamic architecture (§3.5, Eq. 8-10) --------------------------------------------------
   bool architecture_search = true;

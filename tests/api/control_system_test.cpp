@@ -818,28 +818,37 @@ TEST(ControlSystemLearn, KeepsThePendingAction) {
 // A learner that takes its architecture steps itself, right after every architecture_interval-th
 // reward, learns exactly what one that lets reward() take them does.
 TEST(ControlSystemAdaptArchitecture, DeferredStepsMatchTheStepsInsideReward) {
-  fido::ControlSystemConfig inside = small_config(3);
-  inside.architecture_interval = 20;
-  fido::ControlSystemConfig deferred = inside;
-  deferred.architecture_search = false;
-  fido::ControlSystem a(inside), b(deferred);
-  fido::Rng env(9);
-  for (int i = 1; i <= 120; ++i) {
-    const std::vector<double> s = random_state(env, 2), next = random_state(env, 2);
-    const double r = env.uniform(-1.0, 1.0);
-    a.choose_action(s);
-    b.choose_action(s);
-    a.reward(r, next);
-    b.reward(r, next);
-    if (i % 20 == 0) b.adapt_architecture();
+  // Several seeds, because whether an SPSA step changes the shape depends on the seed and on how
+  // much was replayed, and the comparison means most where it does. With the default 48-96
+  // replays no step in these 120 rewards changes the shape; with 16-64 some do.
+  std::size_t changes = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    fido::ControlSystemConfig inside = small_config(seed);
+    inside.architecture_interval = 20;
+    inside.replay_min = 16;
+    inside.replay_max = 64;
+    fido::ControlSystemConfig deferred = inside;
+    deferred.architecture_search = false;
+    fido::ControlSystem a(inside), b(deferred);
+    fido::Rng env(9);
+    for (int i = 1; i <= 120; ++i) {
+      const std::vector<double> s = random_state(env, 2), next = random_state(env, 2);
+      const double r = env.uniform(-1.0, 1.0);
+      a.choose_action(s);
+      b.choose_action(s);
+      a.reward(r, next);
+      b.reward(r, next);
+      if (i % 20 == 0) b.adapt_architecture();
+    }
+    EXPECT_EQ(a.stats().hidden_neurons, b.stats().hidden_neurons) << "seed " << seed;
+    EXPECT_EQ(a.stats().wires, b.stats().wires) << "seed " << seed;
+    EXPECT_EQ(a.stats().architecture_changes, b.stats().architecture_changes) << "seed " << seed;
+    changes += a.stats().architecture_changes;
+    for (double x : {-0.8, -0.2, 0.3, 0.9}) {
+      EXPECT_EQ(bits(a.best_action({x, -x})), bits(b.best_action({x, -x}))) << "seed " << seed << ", " << x;
+    }
   }
-  EXPECT_EQ(a.stats().hidden_neurons, b.stats().hidden_neurons);
-  EXPECT_EQ(a.stats().wires, b.stats().wires);
-  EXPECT_EQ(a.stats().architecture_changes, b.stats().architecture_changes);
-  EXPECT_GT(a.stats().architecture_changes, 0u) << "the test needs the shape to change";
-  for (double x : {-0.8, -0.2, 0.3, 0.9}) {
-    EXPECT_EQ(bits(a.best_action({x, -x})), bits(b.best_action({x, -x}))) << x;
-  }
+  EXPECT_GT(changes, 0u) << "the test needs the shape to change";
 }
 
 TEST(ControlSystemAdaptArchitecture, DoesNothingBeforeTheMemoryHoldsASample) {

@@ -39,7 +39,8 @@ int median(std::vector<int> v) {
 // 400 seeds, not 100: the success rate is about 96 %, so a bar of 95/100 passes or fails by chance
 // on a block of 100 seeds (the float build measured 92, 98, 97, 98 on seeds 1-100, ..., 301-400).
 // The bar keeps the rate, 95 %, measured over four times the seeds: 380/400. Both builds
-// learn 385/400.
+// learn 385/400 with 16-64 replays; with the default 48-96 the double build learns 390/400 and
+// the float build 384/400.
 TEST(Learning, FidoLearnsTheOriginalBinaryTaskIn50Rewards) {
   int learned = 0;
   for (std::uint64_t seed = 1; seed <= 400; ++seed) {

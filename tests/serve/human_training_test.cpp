@@ -64,7 +64,7 @@ TEST(HumanTraining, GoodAndBadAloneTeachDriveToPassTheBenchmarkTest) {
     needed.push_back(n > 0 ? n : kCap + 1);
   }
   std::sort(needed.begin(), needed.end());
-  // Measured when written: 18/20 within 150, median 24.
+  // Measured: 18/20 within 150, median 33 (over 200 seeds, 189 within 150 and median 24).
   EXPECT_GE(solved, 16) << "seeds solved within " << kCap;
   EXPECT_LE(needed[10], 40) << "median rewards";
 }
@@ -87,8 +87,8 @@ TEST(HumanTraining, AskingForSpeedTeachesTheRobotToReachTheTarget) {
       (threshold > 0 ? demanding : lenient) += starts_reached(learner) / 20.0 / kSeeds;
     }
   }
-  // Measured when written (32 seeds): 58% of starts reached by the demanding person's robot,
-  // 33% by the lenient one's.
+  // Measured (20 seeds, as here): 54% of starts reached by the demanding person's robot, 41% by
+  // the lenient one's; over 32 seeds 60% and 42%.
   EXPECT_GE(demanding, 0.45);
   EXPECT_GT(demanding, lenient);
   std::printf("starts reached after 150 presses: demanding %.0f%%, lenient %.0f%%\n",
