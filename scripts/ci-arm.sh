@@ -65,11 +65,20 @@ if [[ ! -x "$host_build/src/cli/fido" ]]; then
   cmake --build "$host_build" -j "$jobs" >/dev/null
 fi
 bench_args=(bench --task flash --runs 20 --seed 1 --jobs 1)
-# glibc picks FMA/AVX2 variants of exp, log, pow, sin and cos on x86-64 CPUs that have them; their
-# last-bit rounding differs from the generic code the ARMv6 build runs, which can flip a learner's
-# choice. The comparison uses the generic variants on x86 too; the default run is shown beside it.
+# Two things make x86-64's last bits differ from ARMv6's, and either can flip a learner's choice:
+# Eigen's SSE2 code sums dot products in a different order from its scalar code (ARMv6 has no
+# double-precision SIMD), and glibc picks FMA/AVX2 variants of exp, log, pow, sin and cos on CPUs
+# that have them. So the comparison uses an x86 build with Eigen's vectorisation off and the
+# generic libm variants: the same arithmetic, which must give the same figures. The default
+# x86 build's figures are shown beside it.
+if [[ ! -x build-x86-scalar/src/cli/fido ]]; then
+  cmake -S . -B build-x86-scalar -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS=-DEIGEN_DONT_VECTORIZE \
+        -DFIDO_BUILD_TESTS=OFF -DFIDO_BUILD_BENCHMARKS=OFF -DFIDO_BUILD_EXAMPLES=OFF \
+        -DFIDO_BUILD_SERVE=OFF >/dev/null
+fi
+cmake --build build-x86-scalar -j "$jobs" --target fido_cli >/dev/null
 generic_libm=glibc.cpu.hwcaps=-AVX2,-FMA,-AVX,-FMA4,-AVX512F
-GLIBC_TUNABLES=$generic_libm "$host_build"/src/cli/fido "${bench_args[@]}" \
+GLIBC_TUNABLES=$generic_libm build-x86-scalar/src/cli/fido "${bench_args[@]}" \
   --json build-armv6/bench-x86.json >/dev/null
 "$host_build"/src/cli/fido "${bench_args[@]}" --json build-armv6/bench-x86-default.json >/dev/null
 qemu-arm -cpu arm1176 build-armv6/src/cli/fido "${bench_args[@]}" \
@@ -82,15 +91,15 @@ iteration_fields build-armv6/bench-x86.json >build-armv6/bench-x86.txt
 iteration_fields build-armv6/bench-armv6.json >build-armv6/bench-armv6.txt
 paste -d'|' build-armv6/bench-x86.txt build-armv6/bench-armv6.txt | sed 's/|/   armv6: /; s/^/x86: /'
 if cmp -s build-armv6/bench-x86.txt build-armv6/bench-armv6.txt; then
-  echo "bench iteration figures: identical on x86 (generic libm) and ARMv6"
+  echo "bench iteration figures: identical on x86 (no SIMD, generic libm) and ARMv6"
 else
-  fail "bench iteration figures differ between x86 (generic libm) and ARMv6"
+  fail "bench iteration figures differ between x86 (no SIMD, generic libm) and ARMv6"
 fi
 iteration_fields build-armv6/bench-x86-default.json >build-armv6/bench-x86-default.txt
 if cmp -s build-armv6/bench-x86-default.txt build-armv6/bench-armv6.txt; then
-  echo "bench iteration figures: identical with x86's default (FMA) libm too"
+  echo "bench iteration figures: identical with x86's default build too"
 else
-  echo "bench iteration figures with x86's default (FMA) libm differ (libm rounding):"
+  echo "bench iteration figures of x86's default build (SSE2, its CPU's libm) differ (rounding):"
   diff build-armv6/bench-x86-default.txt build-armv6/bench-armv6.txt || true
 fi
 
