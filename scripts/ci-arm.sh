@@ -72,7 +72,8 @@ bench_args=(bench --task flash --runs 20 --seed 1 --jobs 1)
 # generic libm variants: the same arithmetic, which must give the same figures. The default
 # x86 build's figures are shown beside it.
 if [[ ! -x build-x86-scalar/src/cli/fido ]]; then
-  cmake -S . -B build-x86-scalar -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS=-DEIGEN_DONT_VECTORIZE \
+  cmake -S . -B build-x86-scalar -G Ninja -DCMAKE_BUILD_TYPE=Release \
+        -DCMAKE_CXX_FLAGS=-DEIGEN_DONT_VECTORIZE \
         -DFIDO_BUILD_TESTS=OFF -DFIDO_BUILD_BENCHMARKS=OFF -DFIDO_BUILD_EXAMPLES=OFF \
         -DFIDO_BUILD_SERVE=OFF >/dev/null
 fi

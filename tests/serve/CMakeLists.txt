@@ -16,7 +16,7 @@ endif()
 
 # The load test measures latency, so it runs alone (RUN_SERIAL) and not under the sanitizers.
 add_executable(serve_load_test load_test.cpp)
-target_link_libraries(serve_load_test PRIVATE fido::serve PkgConfig::HTTPLIB GTest::gtest
+target_link_libraries(serve_load_test PRIVATE fido::serve fido::bench PkgConfig::HTTPLIB GTest::gtest
                       GTest::gtest_main)
 target_include_directories(serve_load_test PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
 fido_set_warnings(serve_load_test)

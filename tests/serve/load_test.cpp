@@ -28,6 +28,7 @@
 #include <thread>
 #include <vector>
 
+#include "fido/bench/latency_stats.h"
 #include "fido/rng.h"
 #include "fido/serve/http_server.h"
 #include "fido/serve/sim_robot.h"
@@ -47,18 +48,12 @@ const std::string kToken = "load-test-token-0123456789";
 
 using Clock = std::chrono::steady_clock;
 
-double millis(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
-
-// The q-quantile of sorted samples (nearest rank).
-double quantile(const std::vector<double>& sorted, double q) {
-  const auto at = static_cast<std::size_t>(q * static_cast<double>(sorted.size()));
-  return sorted[std::min(sorted.size() - 1, at)];
-}
+double micros(Clock::duration d) { return std::chrono::duration<double, std::micro>(d).count(); }
 
 struct Round {
   std::uint64_t posted = 0, failed = 0, events = 0, streams_failed = 0, rewards_counted = 0;
-  std::vector<double> reward_ms;   // round trips of rewards on open connections, sorted
-  std::vector<double> connect_ms;  // each client's first request, which opens its connection
+  bench::LatencyStats reward;   // round trips of rewards on open connections
+  bench::LatencyStats connect;  // each client's first request, which opens its connection
 };
 
 // One round: 50 pages open at once, then tap rewards for kDuration.
@@ -102,36 +97,34 @@ Round run_round(TrainingSession& session, int port, std::uint64_t seed) {
       api.set_tcp_nodelay(true);
       const auto opened = Clock::now();
       auto first = api.Get("/api/status");
-      const double connect_ms = millis(Clock::now() - opened);
+      const double connect_us = micros(Clock::now() - opened);
       if (!first || first->status != 200) ++failed;
       // A person taps at their own moments: a random phase, then every 50-150 ms.
       std::this_thread::sleep_for(std::chrono::milliseconds(rng.below(150)));
-      std::vector<double> mine;
+      bench::LatencyStats mine;
       while (!done.load()) {
         const double reward = rng.uniform(-1.0, 1.0);
         const std::string body = "{\"reward\": " + std::to_string(reward) + "}";
         const auto start = Clock::now();
         auto r = api.Post("/api/reward", body, "application/json");
-        const double ms = millis(Clock::now() - start);
+        const double us = micros(Clock::now() - start);
         if (r && r->status == 200) {
           ++posted;
-          mine.push_back(ms);
+          mine.add(us);
         } else {
           ++failed;
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(50 + rng.below(101)));
       }
       std::lock_guard lock(results_mutex);
-      round.reward_ms.insert(round.reward_ms.end(), mine.begin(), mine.end());
-      round.connect_ms.push_back(connect_ms);
+      round.reward.merge(mine);
+      round.connect.add(connect_us);
     });
   }
   std::this_thread::sleep_for(kDuration);
   done = true;
   for (auto& t : threads) t.join();
 
-  std::sort(round.reward_ms.begin(), round.reward_ms.end());
-  std::sort(round.connect_ms.begin(), round.connect_ms.end());
   round.posted = posted;
   round.failed = failed;
   round.events = events;
@@ -155,16 +148,18 @@ TEST(ServeLoad, FiftyClientsStreamAndRewardForTenSeconds) {
   std::vector<double> p99s;
   for (int r = 0; r < kRounds; ++r) {
     const Round round = run_round(session, server.port(), static_cast<std::uint64_t>(r + 1));
-    ASSERT_FALSE(round.reward_ms.empty());
-    const double p99 = quantile(round.reward_ms, 0.99);
+    ASSERT_GT(round.reward.count(), 0u);
+    const double p99 = round.reward.quantile_us(0.99) / 1000.0;
     p99s.push_back(p99);
     std::printf("load round %d: %d clients, %llu rewards (%llu failed), %llu events; reward round "
                 "trip p50 %.2f ms, p99 %.2f ms, max %.2f ms; opening a connection p50 %.2f ms, "
                 "max %.2f ms\n",
                 r + 1, kClients, static_cast<unsigned long long>(round.posted),
                 static_cast<unsigned long long>(round.failed),
-                static_cast<unsigned long long>(round.events), quantile(round.reward_ms, 0.5), p99,
-                round.reward_ms.back(), quantile(round.connect_ms, 0.5), round.connect_ms.back());
+                static_cast<unsigned long long>(round.events),
+                round.reward.quantile_us(0.5) / 1000.0, p99,
+                round.reward.max_us() / 1000.0, round.connect.quantile_us(0.5) / 1000.0,
+                round.connect.max_us() / 1000.0);
     EXPECT_EQ(round.failed, 0u) << "round " << r + 1;
     EXPECT_EQ(round.streams_failed, 0u) << "round " << r + 1;
     EXPECT_EQ(round.rewards_counted, round.posted) << "round " << r + 1 << ": rewards were lost";
@@ -173,8 +168,8 @@ TEST(ServeLoad, FiftyClientsStreamAndRewardForTenSeconds) {
   }
   std::sort(p99s.begin(), p99s.end());
   const double median_p99 = p99s[p99s.size() / 2];
-  std::printf("load: median p99 reward round trip over %d rounds %.2f ms (bound %.0f ms)\n", kRounds,
-              median_p99, kBoundMs);
+  std::printf("load: median p99 reward round trip over %d rounds %.2f ms (bound %.0f ms)\n",
+              kRounds, median_p99, kBoundMs);
   EXPECT_LE(median_p99, kBoundMs);
 }
 
