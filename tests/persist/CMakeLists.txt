@@ -1,2 +1,11 @@
 fido_test(model_format_test model_format_test.cpp)
 fido_test(byte_io_test byte_io_test.cpp)
+fido_test(model_fixtures_test model_fixtures_test.cpp)
+target_compile_definitions(model_fixtures_test PRIVATE "FIDO_TEST_DATA_DIR=\"${PROJECT_SOURCE_DIR}/tests/data\"")
+
+# Writes the model fixtures of the current format version (tests/data/models/); not a test. Run
+# once per format version: build-dir/tests/persist/make_model_fixtures tests/data/models
+add_executable(make_model_fixtures make_model_fixtures.cpp)
+target_link_libraries(make_model_fixtures PRIVATE fido::fido)
+target_include_directories(make_model_fixtures PRIVATE ${PROJECT_SOURCE_DIR}/src)
+fido_set_warnings(make_model_fixtures)
