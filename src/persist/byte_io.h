@@ -29,8 +29,6 @@ class ByteWriter {
   void f64(double v);
   void boolean(bool v) { u8(v ? 1 : 0); }
   void size(std::size_t v) { u64(static_cast<std::uint64_t>(v)); }
-  void doubles(std::span<const double> values);
-  void sizes(std::span<const std::size_t> values);
   void vector(const Vector& v);  // length + entries as f64
   void matrix(const Matrix& m);  // rows, cols + column-major entries as f64
   void bytes(std::span<const std::uint8_t> data) {
@@ -54,17 +52,15 @@ class ByteReader {
   ByteReader(std::span<const std::uint8_t> data, std::string source)
       : data_(data), source_(std::move(source)) {}
 
-  std::uint8_t u8();
-  std::uint32_t u32();
-  std::uint64_t u64();
-  double f64();
-  double finite_f64(std::string_view what);  // rejects NaN and infinity
-  bool boolean();
+  // `what` names the value in the message of a failed read.
+  std::uint8_t u8(std::string_view what = "a byte");
+  std::uint32_t u32(std::string_view what = "a 32-bit value");
+  std::uint64_t u64(std::string_view what = "a 64-bit value");
+  double f64(std::string_view what = "a 64-bit value");
+  bool boolean(std::string_view what = "a flag");
   // A count of items of `item_bytes` each that must still fit in what remains.
   std::size_t count(std::size_t item_bytes, std::string_view what);
   std::size_t size() { return static_cast<std::size_t>(u64()); }
-  std::vector<double> doubles(std::string_view what);
-  std::vector<std::size_t> sizes(std::string_view what);
   Vector vector(std::string_view what);
   Matrix matrix(std::string_view what);
 

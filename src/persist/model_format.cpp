@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <array>
+#include <cstring>
 
 #include "fido/assert.h"
 #include "fido/errors.h"
 #include "persist/byte_io.h"
-
 
 namespace fido::persist {
 namespace {
@@ -26,16 +26,16 @@ constexpr std::array<std::uint32_t, 256> make_crc_table() {
 }
 constexpr auto kCrcTable = make_crc_table();
 
-const char* kind_name(std::uint32_t kind) {
-  switch (kind) {
-    case static_cast<std::uint32_t>(ModelKind::control_system): return "a Fido ControlSystem";
-    case static_cast<std::uint32_t>(ModelKind::discrete_q_learner): return "a DiscreteQLearner";
-    default: return "an unknown kind of model";
-  }
-}
-
-
 }  // namespace
+
+const char* kind_name(ModelKind kind) {
+  switch (kind) {
+    case ModelKind::control_system: return "a Fido ControlSystem";
+    case ModelKind::discrete_q_learner: return "a DiscreteQLearner";
+    case ModelKind::kernel_q_learner: return "a KernelQLearner";
+  }
+  return "an unknown kind of model";
+}
 
 std::uint32_t crc32(std::span<const std::uint8_t> data) {
   std::uint32_t c = 0xFFFFFFFFu;
@@ -71,8 +71,7 @@ void frame_model_in_place(ModelKind kind, std::vector<std::uint8_t>& buffer) {
   trailer.u32(crc);
 }
 
-std::span<const std::uint8_t> unframe_model(std::span<const std::uint8_t> bytes, ModelKind kind,
-                                            const std::string& source) {
+Frame open_frame(std::span<const std::uint8_t> bytes, const std::string& source) {
   ByteReader r(bytes, source);
   if (bytes.size() < kHeaderBytes + kTrailerBytes) {
     if (bytes.size() >= kMagic.size() && std::memcmp(bytes.data(), kMagic.data(), 8) != 0) {
@@ -107,11 +106,16 @@ std::span<const std::uint8_t> unframe_model(std::span<const std::uint8_t> bytes,
   const std::uint32_t stored = trailer.u32();
   const std::uint32_t actual = crc32(bytes.first(body));
   if (stored != actual) r.fail("corrupted: checksum mismatch");
-  if (found_kind != static_cast<std::uint32_t>(kind)) {
-    r.fail(std::string("holds ") + kind_name(found_kind) + ", not " +
-           kind_name(static_cast<std::uint32_t>(kind)));
+  return {version, static_cast<ModelKind>(found_kind),
+          bytes.subspan(kHeaderBytes, static_cast<std::size_t>(payload))};
+}
+
+Frame unframe_model(std::span<const std::uint8_t> bytes, ModelKind kind, const std::string& source) {
+  const Frame frame = open_frame(bytes, source);
+  if (frame.kind != kind) {
+    ByteReader(bytes, source).fail(std::string("holds ") + kind_name(frame.kind) + ", not " + kind_name(kind));
   }
-  return bytes.subspan(kHeaderBytes, static_cast<std::size_t>(payload));
+  return frame;
 }
 
 }  // namespace fido::persist

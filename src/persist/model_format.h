@@ -22,13 +22,29 @@
 
 namespace fido::persist {
 
+// The version this build writes; it reads every version from 1 to this one. How to change the
+// format (a new version, a default for old files, fixtures): persist/archive.h.
 inline constexpr std::uint32_t kFormatVersion = 1;
 inline constexpr std::size_t kFrameHeaderBytes = 24;  // magic, version, kind, payload size
 inline constexpr std::size_t kFrameTrailerBytes = 4;  // CRC-32
 
-enum class ModelKind : std::uint32_t { control_system = 1, discrete_q_learner = 2 };
+enum class ModelKind : std::uint32_t {
+  control_system = 1,
+  discrete_q_learner = 2,
+  kernel_q_learner = 3,
+};
+
+// "a Fido ControlSystem", "a DiscreteQLearner", "a KernelQLearner", or "an unknown kind of model".
+const char* kind_name(ModelKind kind);
 
 std::uint32_t crc32(std::span<const std::uint8_t> data);
+
+// A checked container: the version and kind from its header, and a view of its payload.
+struct Frame {
+  std::uint32_t version = 0;
+  ModelKind kind{};
+  std::span<const std::uint8_t> payload;
+};
 
 // Wraps a payload in the container.
 std::vector<std::uint8_t> frame_model(ModelKind kind, std::span<const std::uint8_t> payload);
@@ -36,9 +52,11 @@ std::vector<std::uint8_t> frame_model(ModelKind kind, std::span<const std::uint8
 // kFrameHeaderBytes placeholder bytes followed by the payload. Fills in the header and appends the
 // checksum; the result equals frame_model(kind, payload).
 void frame_model_in_place(ModelKind kind, std::vector<std::uint8_t>& buffer);
-// Checks the container and returns the payload inside `bytes`. `source` names the file in errors.
-std::span<const std::uint8_t> unframe_model(std::span<const std::uint8_t> bytes, ModelKind kind,
-                                            const std::string& source);
+// Checks the container (magic, version, size, checksum) and returns what it holds, of any kind.
+// `source` names the file in errors (ModelError "<source>: <problem>").
+Frame open_frame(std::span<const std::uint8_t> bytes, const std::string& source);
+// open_frame(), and rejects a container of another kind than `kind`.
+Frame unframe_model(std::span<const std::uint8_t> bytes, ModelKind kind, const std::string& source);
 
 #if !defined(FIDO_NO_FILESYSTEM)  // CMake option FIDO_WITH_FILESYSTEM; model_file.cpp
 // Writes to "<file>.tmp-<pid>-<n>" in the same folder, flushes it to disk and renames it over `file`,

@@ -1,5 +1,6 @@
 fido_test(model_format_test model_format_test.cpp)
 fido_test(byte_io_test byte_io_test.cpp)
+fido_test(archive_test archive_test.cpp)
 fido_test(model_fixtures_test model_fixtures_test.cpp)
 target_compile_definitions(model_fixtures_test PRIVATE "FIDO_TEST_DATA_DIR=\"${PROJECT_SOURCE_DIR}/tests/data\"")
 

@@ -1,5 +1,6 @@
 // ByteWriter / ByteReader: a round trip of every type, the little-endian layout, and reads of
-// short, lying or non-finite data, each of which must throw ModelError naming the source.
+// short, lying or non-finite data, each of which must throw ModelError naming the source. (The
+// field types built on them, lists and strings among them: archive_test.cpp.)
 #include "persist/byte_io.h"
 
 #include <gtest/gtest.h>
@@ -50,10 +51,6 @@ TEST(ByteIo, EveryTypeRoundTrips) {
   w.boolean(true);
   w.boolean(false);
   w.size(12345);
-  const std::vector<double> doubles = {1.5, -2.25, 1e300};
-  w.doubles(doubles);
-  const std::vector<std::size_t> sizes = {0, 7, 1u << 20};
-  w.sizes(sizes);
   Vector v(3);
   v << 0.5, -1.0, 2e-10;
   w.vector(v);
@@ -72,13 +69,11 @@ TEST(ByteIo, EveryTypeRoundTrips) {
   EXPECT_EQ(negative_zero, 0.0);
   EXPECT_TRUE(std::signbit(negative_zero));
   EXPECT_EQ(r.f64(), 3.141592653589793);
-  EXPECT_EQ(r.finite_f64("a denormal"), std::numeric_limits<double>::denorm_min());
-  EXPECT_TRUE(std::isnan(r.f64()));  // plain f64 passes anything through
+  EXPECT_EQ(r.f64(), std::numeric_limits<double>::denorm_min());
+  EXPECT_TRUE(std::isnan(r.f64()));  // f64 passes anything through
   EXPECT_TRUE(r.boolean());
   EXPECT_FALSE(r.boolean());
   EXPECT_EQ(r.size(), 12345u);
-  EXPECT_EQ(r.doubles("doubles"), doubles);
-  EXPECT_EQ(r.sizes("sizes"), sizes);
   EXPECT_EQ(r.vector("vector"), v);
   EXPECT_EQ(r.matrix("matrix"), m);
   const Matrix empty = r.matrix("empty matrix");
@@ -144,8 +139,6 @@ TEST(ByteReader, ReadingPastTheEndThrows) {
 TEST(ByteReader, EveryTruncationOfARecordThrows) {
   std::vector<std::uint8_t> bytes;
   ByteWriter w(bytes);
-  const std::vector<double> doubles = {1, 2, 3};
-  w.doubles(doubles);
   Matrix m = Matrix::Constant(2, 3, 0.5);
   w.matrix(m);
   Vector v = Vector::Constant(2, -1);
@@ -155,7 +148,6 @@ TEST(ByteReader, EveryTruncationOfARecordThrows) {
     expect_model_error(
         [&] {
           ByteReader r(cut, "cut.fido");
-          r.doubles("doubles");
           r.matrix("matrix");
           r.vector("vector");
         },
@@ -228,10 +220,6 @@ TEST(ByteReader, ListsWithAbsurdCountsThrowBeforeAllocating) {
   // ModelError: ModelError shows the count was checked first.
   for (std::uint64_t count : {kHuge, kHuge / 2, std::uint64_t{1} << 40}) {
     const auto bytes = count_then_bytes(count, 64);
-    expect_model_error([&] { ByteReader(bytes, "lie.fido").doubles("doubles"); }, "lie.fido",
-                       "doubles " + std::to_string(count));
-    expect_model_error([&] { ByteReader(bytes, "lie.fido").sizes("sizes"); }, "lie.fido",
-                       "sizes " + std::to_string(count));
     expect_model_error([&] { ByteReader(bytes, "lie.fido").vector("vector"); }, "lie.fido",
                        "vector " + std::to_string(count));
   }
@@ -267,25 +255,6 @@ TEST(ByteReader, MatrixWithAbsurdDimsThrowsBeforeAllocating) {
   // The same header that fits is read.
   const auto fits = matrix_header(2, 4, 64);
   EXPECT_EQ(ByteReader(fits, "ok.fido").matrix("weights").size(), 8);
-}
-
-TEST(ByteReader, FiniteF64RejectsNaNAndInfinity) {
-  for (double bad : {kNaN, kInf, -kInf}) {
-    std::vector<std::uint8_t> bytes;
-    ByteWriter(bytes).f64(bad);
-    expect_model_error([&] { ByteReader(bytes, "nan.fido").finite_f64("learning rate"); },
-                       "nan.fido", std::to_string(bad));
-    try {
-      ByteReader(bytes, "nan.fido").finite_f64("learning rate");
-    } catch (const ModelError& e) {
-      EXPECT_NE(std::string(e.what()).find("learning rate"), std::string::npos) << e.what();
-    }
-  }
-  for (double good : {0.0, -1e-300, std::numeric_limits<double>::max()}) {
-    std::vector<std::uint8_t> bytes;
-    ByteWriter(bytes).f64(good);
-    EXPECT_EQ(ByteReader(bytes, "ok.fido").finite_f64("value"), good);
-  }
 }
 
 TEST(ByteReader, VectorAndMatrixRejectNonFiniteEntries) {

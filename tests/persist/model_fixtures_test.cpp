@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <ostream>
 #include <set>
@@ -120,9 +121,21 @@ std::vector<double> random_state(fido::Rng& rng, std::size_t dims) {
   return s;
 }
 
+std::vector<std::uint8_t> file_bytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
 template <class L>
 void check_fixture(const Fixture& f) {
   L l = L::load(f.model);
+  // A fixture of today's version comes back byte for byte: a change to what is written must come
+  // with a new version (archive.h). (A float build rounds the weights it loads, so it writes other
+  // bytes.)
+  if (f.version == fido::persist::kFormatVersion && !fido::testing::kFloatScalar) {
+    EXPECT_EQ(l.to_bytes(), file_bytes(f.model))
+        << f.name << ": today's build writes this model differently; raise kFormatVersion";
+  }
   const fido::LearnerStats s = l.stats();
   EXPECT_EQ(s.rewards, f.number("rewards"));
   EXPECT_EQ(s.replay_size, f.number("replay_size"));

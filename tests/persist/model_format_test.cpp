@@ -102,7 +102,7 @@ TEST(ModelFormat, FrameUnframeRoundTrips) {
     const auto payload = random_payload(n, n + 1);
     const auto framed = frame_model(ModelKind::control_system, payload);
     ASSERT_EQ(framed.size(), kHeaderBytes + n + 4);
-    const auto inside = unframe_model(framed, ModelKind::control_system, "arm.fido");
+    const auto inside = unframe_model(framed, ModelKind::control_system, "arm.fido").payload;
     EXPECT_EQ(std::vector<std::uint8_t>(inside.begin(), inside.end()), payload);
     EXPECT_EQ(inside.data(), framed.data() + kHeaderBytes);  // a view, not a copy
   }
@@ -131,13 +131,36 @@ TEST(ModelFormat, CountingWriterCountsWhatTheWriterWrites) {
     w->u8(1);
     w->u32(2);
     w->f64(3.5);
-    w->doubles(std::vector<double>{1.0, 2.0});
     w->vector(Vector::Ones(3));
     w->matrix(Matrix::Zero(2, 3));
     w->bytes(std::vector<std::uint8_t>(5, 9));
   }
   EXPECT_EQ(counter.written(), bytes.size());
   EXPECT_EQ(real.written(), bytes.size());
+}
+
+// open_frame() hands the version on to the payload's readers, and the kind to a caller that
+// dispatches on it; unframe_model() does the same for the kind it expects.
+TEST(ModelFormat, OpenFrameGivesVersionKindAndPayload) {
+  const auto payload = random_payload(20, 16);
+  for (ModelKind kind : {ModelKind::control_system, ModelKind::discrete_q_learner, ModelKind::kernel_q_learner}) {
+    for (std::uint32_t version = 1; version <= kFormatVersion; ++version) {
+      auto framed = frame_model(kind, payload);
+      write_u32(framed, kVersionOffset, version);
+      reseal(framed);
+      const Frame frame = open_frame(framed, "arm.fido");
+      EXPECT_EQ(frame.version, version);
+      EXPECT_EQ(frame.kind, kind);
+      EXPECT_EQ(std::vector<std::uint8_t>(frame.payload.begin(), frame.payload.end()), payload);
+      EXPECT_EQ(unframe_model(framed, kind, "arm.fido").version, version);
+    }
+  }
+  auto unknown = frame_model(ModelKind::control_system, payload);
+  write_u32(unknown, kKindOffset, 99);
+  reseal(unknown);
+  EXPECT_EQ(static_cast<std::uint32_t>(open_frame(unknown, "arm.fido").kind), 99u);
+  EXPECT_STREQ(kind_name(open_frame(unknown, "arm.fido").kind), "an unknown kind of model");
+  EXPECT_STREQ(kind_name(ModelKind::kernel_q_learner), "a KernelQLearner");
 }
 
 TEST(ModelFormat, HeaderFollowsTheDocumentedLayout) {
@@ -332,7 +355,7 @@ TEST_F(ModelFiles, AFileWrittenAndReadBackUnframes) {
   const auto payload = random_payload(64, 15);
   write_file_atomically(file, frame_model(ModelKind::discrete_q_learner, payload));
   const auto bytes = read_file(file);
-  const auto inside = unframe_model(bytes, ModelKind::discrete_q_learner, file.string());
+  const auto inside = unframe_model(bytes, ModelKind::discrete_q_learner, file.string()).payload;
   EXPECT_EQ(std::vector<std::uint8_t>(inside.begin(), inside.end()), payload);
 }
 
