@@ -58,6 +58,7 @@ add_library(fido
   src/nn/parameters.cpp
   src/nn/trainer.cpp
   src/persist/byte_io.cpp
+  src/persist/learner_io.cpp
   src/persist/model_format.cpp
   $<$<BOOL:${FIDO_WITH_FILESYSTEM}>:src/persist/model_file.cpp>
   src/persist/nn_io.cpp
@@ -98,6 +99,8 @@ if(NOT FIDO_WITH_FILESYSTEM)
   endif()
 endif()
 fido_set_warnings(fido)
+# Model files name the library that wrote them (src/persist/learner_io.h, Provenance).
+target_compile_definitions(fido PRIVATE "FIDO_VERSION_STRING=\"${PROJECT_VERSION}\"")
 
 if(FIDO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)

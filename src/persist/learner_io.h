@@ -43,8 +43,31 @@ void validate_loaded(Reader& ar, const Config& config) {
   }
 }
 
+// What every payload starts with, from format version 2 on: which program wrote it. Nothing
+// depends on it; it tells whoever holds a model that no longer loads where it came from (and it
+// is the field that proved the path of archive.h's "Adding a field"). Version-1 files load with an
+// empty writer.
+struct Provenance {
+  std::string writer;  // "fido 0.1.0": the library and its version (writer_name())
+};
+inline constexpr std::size_t kMaxWriterLength = 64;
+
+// Throws ModelError unless `writer` is at most kMaxWriterLength printable ASCII characters.
+void check_writer(Reader& ar, const std::string& writer);
+
+template <class Ar, Persisted<Provenance> P>
+void serialize(Ar& ar, P& p) {
+  ar.since(2, p.writer, "writer");
+  if constexpr (Ar::loading) check_writer(ar, p.writer);
+}
+
+// The provenance at the start of a model's payload, of any kind: for messages about a model.
+// Throws ModelError as open_frame() does, and for a provenance that does not read.
+Provenance read_provenance(std::span<const std::uint8_t> bytes, const std::string& source);
+
 template <class Impl>
 void write_payload(Writer& ar, const Impl& m) {
+  ar(Provenance{std::string(writer_name())}, "provenance");
   ar(m.config, "config");
   serialize_state(ar, m);
 }
@@ -76,6 +99,8 @@ std::unique_ptr<Impl> decode_model(std::span<const std::uint8_t> bytes, ModelKin
   const Frame frame = unframe_model(bytes, kind, source);
   ByteReader in(frame.payload, source);
   Reader ar(in, frame.version);
+  Provenance provenance;
+  ar(provenance, "provenance");
   std::remove_cvref_t<decltype(std::declval<Impl&>().config)> config;
   ar(config, "config");
   check_loaded(ar, config);

@@ -37,6 +37,8 @@ const char* kind_name(ModelKind kind) {
   return "an unknown kind of model";
 }
 
+std::string_view writer_name() { return "fido " FIDO_VERSION_STRING; }
+
 std::uint32_t crc32(std::span<const std::uint8_t> data) {
   std::uint32_t c = 0xFFFFFFFFu;
   for (std::uint8_t byte : data) c = kCrcTable[(c ^ byte) & 0xFFu] ^ (c >> 8);

@@ -18,13 +18,16 @@
 #endif
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace fido::persist {
 
 // The version this build writes; it reads every version from 1 to this one. How to change the
 // format (a new version, a default for old files, fixtures): persist/archive.h.
-inline constexpr std::uint32_t kFormatVersion = 1;
+// Version 1: the first release. Version 2: every payload starts with the name of the program that
+// wrote it (Provenance, learner_io.h).
+inline constexpr std::uint32_t kFormatVersion = 2;
 inline constexpr std::size_t kFrameHeaderBytes = 24;  // magic, version, kind, payload size
 inline constexpr std::size_t kFrameTrailerBytes = 4;  // CRC-32
 
@@ -36,6 +39,9 @@ enum class ModelKind : std::uint32_t {
 
 // "a Fido ControlSystem", "a DiscreteQLearner", "a KernelQLearner", or "an unknown kind of model".
 const char* kind_name(ModelKind kind);
+
+// "fido <version>": this build, as the models it writes name their writer.
+std::string_view writer_name();
 
 std::uint32_t crc32(std::span<const std::uint8_t> data);
 

@@ -15,6 +15,7 @@
 #include <map>
 #include <ostream>
 #include <set>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -25,6 +26,7 @@
 #include "fido/errors.h"
 #include "fido/learner.h"
 #include "fido/rng.h"
+#include "persist/learner_io.h"
 #include "persist/model_format.h"
 #include "scalar_tolerance.h"
 
@@ -136,6 +138,17 @@ void check_fixture(const Fixture& f) {
     EXPECT_EQ(l.to_bytes(), file_bytes(f.model))
         << f.name << ": today's build writes this model differently; raise kFormatVersion";
   }
+  // An older fixture saves again as today's fixture of the same shape (the generator keeps every
+  // shape and trains it alike in every version): nothing was lost or misread, and the fields added
+  // since took their defaults.
+  const fs::path today = kFixtures / (f.kind + "_v" + std::to_string(fido::persist::kFormatVersion) +
+                                      f.name.substr(f.name.find('_', f.kind.size() + 2)) + ".fido");
+  if (f.version < fido::persist::kFormatVersion) {
+    ASSERT_TRUE(fs::exists(today)) << f.name << ": no fixture of today's version of this shape";
+    if (!fido::testing::kFloatScalar) {
+      EXPECT_EQ(l.to_bytes(), file_bytes(today)) << f.name << " saved again is not " << today.filename();
+    }
+  }
   const fido::LearnerStats s = l.stats();
   EXPECT_EQ(s.rewards, f.number("rewards"));
   EXPECT_EQ(s.replay_size, f.number("replay_size"));
@@ -207,6 +220,52 @@ TEST(ModelFixtures, EveryVersionOfEveryLearnerHasFixtures) {
   }
   EXPECT_EQ(*versions["control_system"].begin(), 1u);
   EXPECT_EQ(*versions["discrete_q_learner"].begin(), 1u);
+}
+
+// Format version 2 added the writer's name at the start of every payload: older files load with
+// none (the default), newer ones name the build that wrote them.
+TEST(ModelFixtures, VersionTwoAddedTheWritersName) {
+  for (const Fixture& f : all_fixtures()) {
+    const std::string writer = fido::persist::read_provenance(file_bytes(f.model), f.name).writer;
+    if (f.version < 2) {
+      EXPECT_EQ(writer, "") << f.name;
+    } else {
+      EXPECT_EQ(writer.rfind("fido ", 0), 0u) << f.name << ": '" << writer << "'";
+    }
+  }
+  const std::vector<std::uint8_t> today = fido::ControlSystem(fido::ControlSystemConfig{
+      .state_dims = 1, .action_min = {0.0}, .action_max = {1.0}}).to_bytes();
+  EXPECT_EQ(fido::persist::read_provenance(today, "today").writer, fido::persist::writer_name());
+  EXPECT_EQ(fido::persist::writer_name().rfind("fido ", 0), 0u);
+}
+
+// The writer's name is checked like every other field: bytes that are not printable text, or too
+// many of them, make a corrupted model even under a valid checksum.
+TEST(ModelFixtures, ACorruptedWritersNameIsRejected) {
+  const std::vector<std::uint8_t> good = fido::ControlSystem(fido::ControlSystemConfig{
+      .state_dims = 1, .action_min = {0.0}, .action_max = {1.0}}).to_bytes();
+  constexpr std::size_t kName = fido::persist::kFrameHeaderBytes + 8;  // after the name's length
+  const auto reseal = [](std::vector<std::uint8_t>& b) {
+    const std::uint32_t crc = fido::persist::crc32(std::span(b.data(), b.size() - 4));
+    for (int i = 0; i < 4; ++i) b[b.size() - 4 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
+  };
+  for (std::uint8_t bad : {std::uint8_t{0x00}, std::uint8_t{0x0A}, std::uint8_t{0x7F}, std::uint8_t{0xC3}}) {
+    std::vector<std::uint8_t> b = good;
+    b[kName + 1] = bad;
+    reseal(b);
+    try {
+      fido::ControlSystem::from_bytes(b);
+      ADD_FAILURE() << "loaded a writer's name holding byte " << int{bad};
+    } catch (const fido::ModelError& e) {
+      EXPECT_NE(std::string(e.what()).find("writer"), std::string::npos) << e.what();
+    }
+  }
+  // A name of 65 bytes: the length says so and the bytes are there (taken from what follows).
+  std::vector<std::uint8_t> b = good;
+  b[fido::persist::kFrameHeaderBytes] = 65;
+  for (std::size_t i = kName; i < kName + 65; ++i) b[i] = 'x';
+  reseal(b);
+  EXPECT_THROW(fido::ControlSystem::from_bytes(b), fido::ModelError);
 }
 
 // The fixtures are what they claim: the version in the header is the one in the name.
