@@ -1,0 +1,155 @@
+// fido.Learner, fido.ControlSystem, fido.DiscreteQLearner and fido.action_grid.
+#include <fido/control_system.h>
+#include <fido/discrete_q_learner.h>
+
+#include <string>
+#include <vector>
+
+#include "python/bind_learner.h"
+#include "python/bindings.h"
+
+namespace fido::python {
+namespace {
+
+ConfigFields<ControlSystemConfig> control_system_fields() {
+  using C = ControlSystemConfig;
+  return {
+      FIDO_REQUIRED_FIELD(state_dims),
+      FIDO_REQUIRED_FIELD(action_min),
+      FIDO_REQUIRED_FIELD(action_max),
+      FIDO_FIELD(seed),
+      FIDO_FIELD(hidden_layers),
+      FIDO_FIELD(hidden_activation),
+      FIDO_FIELD(wires),
+      FIDO_FIELD(trainer),
+      FIDO_FIELD(smoothing),
+      FIDO_FIELD(interpolation_k),
+      FIDO_FIELD(learning_rate),
+      FIDO_FIELD(discount),
+      FIDO_FIELD(wire_steps),
+      FIDO_FIELD(wire_step_size),
+      FIDO_FIELD(wire_action_step_size),
+      FIDO_FIELD(network_steps),
+      FIDO_FIELD(adaptive_temperature),
+      FIDO_FIELD(temperature_scale),
+      FIDO_FIELD(temperature_floor),
+      FIDO_FIELD(temperature_ceiling),
+      FIDO_FIELD(fixed_temperature),
+      FIDO_FIELD(random_candidates),
+      FIDO_FIELD(local_candidates),
+      FIDO_FIELD(local_spread),
+      FIDO_FIELD(experience_replay),
+      FIDO_FIELD(replay_capacity),
+      FIDO_FIELD(replay_half_life),
+      FIDO_FIELD(replay_scale),
+      FIDO_FIELD(replay_min),
+      FIDO_FIELD(replay_max),
+      FIDO_FIELD(architecture_search),
+      FIDO_FIELD(architecture_interval),
+      FIDO_FIELD(min_hidden),
+      FIDO_FIELD(max_hidden),
+      FIDO_FIELD(min_wires),
+      FIDO_FIELD(max_wires),
+      FIDO_FIELD(spsa_gain),
+      FIDO_FIELD(spsa_perturbation),
+      FIDO_FIELD(spsa_sample),
+      FIDO_FIELD(spsa_epochs),
+      FIDO_FIELD(spread_initial_wires),
+  };
+}
+
+ConfigFields<DiscreteQLearnerConfig> discrete_q_learner_fields() {
+  using C = DiscreteQLearnerConfig;
+  return {
+      FIDO_REQUIRED_FIELD(state_dims),
+      FIDO_REQUIRED_FIELD(actions),
+      FIDO_FIELD(seed),
+      FIDO_FIELD(hidden_layers),
+      FIDO_FIELD(hidden_activation),
+      FIDO_FIELD(trainer),
+      FIDO_FIELD(learning_rate),
+      FIDO_FIELD(discount),
+      FIDO_FIELD(network_steps),
+      FIDO_FIELD(exploration),
+      FIDO_FIELD(temperature),
+      FIDO_FIELD(epsilon),
+      FIDO_FIELD(experience_replay),
+      FIDO_FIELD(replay_capacity),
+      FIDO_FIELD(replays_per_reward),
+  };
+}
+
+constexpr const char* kControlSystemDoc =
+    R"(Fido's control system: wire-fitted Q-learning with a neural network (the paper's learner).
+
+    fido = ControlSystem(state_dims=1, action_min=[0.0], action_max=[1.0], seed=7)
+    action = fido.choose_action([light])     # a NumPy array inside the action box
+    ...                                      # act
+    fido.reward(0.8, [light_after])          # graded reward, -1 (bad) to +1 (good)
+
+Every keyword below is a field of the C++ ControlSystemConfig (include/fido/control_system.h
+documents units and ranges); only state_dims, action_min and action_max are needed. Enums are
+strings (hidden_activation: 'sigmoid', 'tanh', 'relu', 'linear'); trainer is a dict of
+TrainerConfig fields ('kind': 'sgd', 'adadelta' or 'adam', 'learning_rate', 'momentum', 'rho',
+'epsilon', 'beta1', 'beta2'), those left out taking TrainerConfig's defaults.
+
+Calls on one learner from several threads are serialised; reward() and learn() release the GIL.
+copy.copy, copy.deepcopy and pickle clone the whole learner.)";
+
+constexpr const char* kDiscreteQLearnerDoc =
+    R"(The baseline: discrete Q-learning with one network output per discrete action.
+
+    grid = action_grid([0.0], [1.0], 5)             # 5 actions: 0, 0.25, ..., 1
+    baseline = DiscreteQLearner(state_dims=1, actions=grid, seed=7)
+
+`actions` is a list of actions of equal size (or a 2-D NumPy array). Every keyword below is a field
+of the C++ DiscreteQLearnerConfig (include/fido/discrete_q_learner.h); exploration is 'boltzmann'
+or 'epsilon_greedy'; trainer is a dict as for ControlSystem.)";
+
+void bind_control_system(py::module_& m) {
+  auto cls =
+      bind_learner<ControlSystem>(m, "ControlSystem", kControlSystemDoc, control_system_fields());
+  bind_learn(cls);
+  bind_uncertainty(cls, "Paper §3.2: mean squared change of the wires at the last reward.");
+  cls.def_property_readonly(
+      "temperature",
+      [](Held<ControlSystem>& self) {
+        const LearnerLock lock(self);
+        return self.value.temperature();
+      },
+      "The Eq. 7 exploration temperature now in use.");
+  cls.def(
+      "adapt_architecture",
+      [](Held<ControlSystem>& self) {
+        bool changed = false;
+        run_without_gil(self, [&] { changed = self.value.adapt_architecture(); });
+        return changed;
+      },
+      "One architecture step now (SPSA over neurons and wires, Eq. 8-10), whatever "
+      "architecture_search says; True when the model's shape changed. Runs without the GIL.");
+}
+
+void bind_discrete_q_learner(py::module_& m) {
+  bind_learner<DiscreteQLearner>(m, "DiscreteQLearner", kDiscreteQLearnerDoc,
+                                 discrete_q_learner_fields());
+  m.def(
+      "action_grid",
+      [](py::handle action_min, py::handle action_max, py::handle levels) {
+        const Doubles lo(action_min, "action_min"), hi(action_max, "action_max");
+        return to_numpy(action_grid(lo.span(), hi.span(), to_unsigned(levels, "levels")));
+      },
+      py::arg("action_min"), py::arg("action_max"), py::arg("levels"),
+      "A grid of `levels` evenly spaced values per dimension over the box: a NumPy array of "
+      "levels**dims rows, one action each, for DiscreteQLearner(actions=...).");
+  set_public_module(m.attr("action_grid"), "fido");
+}
+
+}  // namespace
+
+void bind_learners(py::module_& m) {
+  bind_learner_interface(m);
+  bind_control_system(m);
+  bind_discrete_q_learner(m);
+}
+
+}  // namespace fido::python
