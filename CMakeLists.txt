@@ -29,18 +29,15 @@ option(FIDO_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ${fid
 option(FIDO_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
 option(FIDO_BUILD_TOOLS "Build fido::bench and the fido program (needs CLI11 and nlohmann-json)"
        ${fido_host_default})
-# The training app needs cpp-httplib and libqrencode, which Debian ships for the host only: a
-# cross build (ARMv6) builds the fido program without `fido serve`.
+# The training app needs Boost and libqrencode (its tests cpp-httplib), which Debian ships for the
+# host only: a cross build (ARMv6) builds the fido program without `fido serve`.
 if(CMAKE_CROSSCOMPILING)
   set(fido_serve_default OFF)
 else()
   set(fido_serve_default ON)
 endif()
-option(FIDO_BUILD_SERVE "Build fido::serve and `fido serve` (needs cpp-httplib and libqrencode)"
+option(FIDO_BUILD_SERVE "Build fido::serve and `fido serve` (needs Boost and libqrencode)"
        ${fido_serve_default})
-# The Python package `fido` (src/python): pybind11, Python 3 and NumPy from the interpreter in
-# Python3_EXECUTABLE; scripts/bootstrap.sh turns it on.
-option(FIDO_BUILD_PYTHON "Build the Python package fido (needs pybind11 and Python 3 with NumPy)" OFF)
 option(FIDO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FIDO_WERROR "Treat warnings as errors" OFF)
 option(FIDO_WITH_FILESYSTEM "Build save(path)/load(path); OFF for boards without a file system"
@@ -186,7 +183,10 @@ if(FIDO_BUILD_TOOLS)
       DEPENDS ${fido_web_files} ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
       COMMENT "Embedding web/ into the fido program"
       VERBATIM)
+    # The HTTP server is Boost.Beast on Boost.Asio (header-only, Debian's libboost-dev).
+    find_package(Boost 1.74 REQUIRED)
     add_library(fido_serve
+      src/serve/api_request.cpp
       src/serve/http_server.cpp
       src/serve/model_saver.cpp
       src/serve/sim_robot.cpp
@@ -198,7 +198,7 @@ if(FIDO_BUILD_TOOLS)
     set_target_properties(fido_serve PROPERTIES CXX_EXTENSIONS OFF)
     target_include_directories(fido_serve PRIVATE ${PROJECT_SOURCE_DIR}/src/serve)
     target_link_libraries(fido_serve PUBLIC fido::fido fido::sim
-                          PRIVATE nlohmann_json::nlohmann_json PkgConfig::HTTPLIB Threads::Threads)
+                          PRIVATE nlohmann_json::nlohmann_json Boost::headers Threads::Threads)
     fido_set_warnings(fido_serve)
   endif()
 
@@ -207,14 +207,6 @@ endif()
 
 if(FIDO_BOARD)
   add_subdirectory(boards/${FIDO_BOARD})
-endif()
-if(FIDO_BUILD_PYTHON)
-  # A sanitized extension cannot load into an interpreter that was not started with the sanitizer
-  # runtime; a board has no Python.
-  if(FIDO_SANITIZE OR FIDO_BOARD OR NOT FIDO_WITH_FILESYSTEM)
-    message(FATAL_ERROR "FIDO_BUILD_PYTHON needs a host build with FIDO_WITH_FILESYSTEM, without FIDO_SANITIZE")
-  endif()
-  add_subdirectory(src/python)
 endif()
 if(FIDO_BUILD_EXAMPLES)
   add_subdirectory(examples)

@@ -12,8 +12,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake git pkg-config libeigen3-dev libgtest-dev libgmock-dev
-          libbenchmark-dev libcli11-dev nlohmann-json3-dev libcpp-httplib-dev libqrencode-dev
-          chromium curl)
+          libbenchmark-dev libcli11-dev nlohmann-json3-dev libboost-dev libcpp-httplib-dev
+          libqrencode-dev chromium curl)
 # The browser test runs on Node.js; a machine that already has node (and npm with it) keeps it.
 command -v node >/dev/null 2>&1 || packages+=(nodejs)
 command -v npm >/dev/null 2>&1 || packages+=(npm)

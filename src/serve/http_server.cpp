@@ -1,101 +1,128 @@
 #include "fido/serve/http_server.h"
 
-#include <httplib.h>
-#include <netinet/in.h>
-#include <netinet/tcp.h>
-#include <sys/socket.h>
+#include <sys/resource.h>
 
+#include <algorithm>
+#include <array>
 #include <atomic>
-#include <chrono>
 #include <cstdint>
+#include <future>
+#include <limits>
+#include <list>
+#include <optional>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <thread>
 #include <utility>
 #include <vector>
 
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/post.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/thread_pool.hpp>
+#include <boost/asio/write.hpp>
+#include <boost/beast/core/flat_buffer.hpp>
+#include <boost/beast/http.hpp>
 #include <nlohmann/json.hpp>
 
+#include "api_request.h"
 #include "status_json.h"
 #include "web_assets.h"
 
 namespace fido::serve {
 namespace {
 
+namespace asio = boost::asio;
+namespace beast = boost::beast;
+namespace http = beast::http;
+using tcp = asio::ip::tcp;
+using Clock = std::chrono::steady_clock;
+using error_code = boost::system::error_code;
 using nlohmann::json;
+using Response = http::response<http::string_body>;
 
-constexpr std::size_t kMaxBodyBytes = 4096;
-// Bodies up to this size are read and then refused with 400; larger ones are cut off by the
-// library (413, which the error handler turns into 400 too).
-constexpr std::size_t kMaxReadBytes = 1 << 20;
+constexpr std::size_t kHeaderLimit = 8192;       // bytes of request line and headers
+constexpr std::size_t kBufferLimit = 64 * 1024;  // bytes read ahead on one connection
+// A body over kMaxBodyBytes is read and thrown away, so that the client sees its 400; one over
+// this closes the connection after the 400 instead.
+constexpr std::uint64_t kMaxDrainBytes = 16u << 20;
+constexpr auto kWriteTimeout = std::chrono::seconds(10);
 constexpr auto kEventInterval = std::chrono::milliseconds(33);  // at most 30 events/s per client
 constexpr auto kPingInterval = std::chrono::seconds(15);
-constexpr double kMaxCoordinate = 10000.0;
+constexpr auto kAcceptRetry = std::chrono::milliseconds(50);
+// Open files kept for everything but connections: model files, the robot, the standard streams.
+constexpr std::size_t kReservedFiles = 64;
+constexpr std::string_view kCookieName = "fido_token";
 
-const char* const kCookieName = "fido_token";
-
-void send_json(httplib::Response& res, int status, const json& body) {
-  res.status = status;
-  res.set_header("Cache-Control", "no-store");
-  res.set_content(body.dump(), "application/json");
+Response json_response(unsigned status, const json& body) {
+  Response res{static_cast<http::status>(status), 11};
+  res.set(http::field::cache_control, "no-store");
+  res.set(http::field::content_type, "application/json");
+  res.body() = body.dump();
+  return res;
 }
 
-void send_error(httplib::Response& res, int status, const std::string& message) {
-  send_json(res, status, json{{"error", message}});
+Response error_response(unsigned status, const std::string& message) {
+  return json_response(status, json{{"error", message}});
 }
 
-// The token from the Authorization header, the query or the cookie, in that order.
-std::string presented_token(const httplib::Request& req) {
-  const std::string auth = req.get_header_value("Authorization");
-  const std::string bearer = "Bearer ";
-  if (auth.compare(0, bearer.size(), bearer) == 0) return auth.substr(bearer.size());
-  if (req.has_param("token")) return req.get_param_value("token");
-  const std::string cookies = req.get_header_value("Cookie");
-  const std::string key = std::string(kCookieName) + "=";
-  for (std::size_t at = 0; at < cookies.size();) {
-    while (at < cookies.size() && (cookies[at] == ' ' || cookies[at] == ';')) ++at;
-    std::size_t end = cookies.find(';', at);
-    if (end == std::string::npos) end = cookies.size();
-    if (cookies.compare(at, key.size(), key) == 0) {
-      return cookies.substr(at + key.size(), end - at - key.size());
-    }
-    at = end;
-  }
-  return {};
+std::string body_too_large() {
+  return "the body is larger than " + std::to_string(kMaxBodyBytes) + " bytes";
 }
 
-// A command's body: a JSON object with only `allowed` fields, or empty when `allowed` is empty
-// (then "{}" is accepted too). Throws std::invalid_argument with the message for a 400.
-using Fields = std::vector<std::string>;
-
-json parse_body(const httplib::Request& req, const Fields& allowed, const Fields& required) {
-  if (req.body.size() > kMaxBodyBytes) {
-    throw std::invalid_argument("the body is larger than " + std::to_string(kMaxBodyBytes) +
-                                " bytes");
-  }
-  if (allowed.size() == 0 && req.body.find_first_not_of(" \t\r\n") == std::string::npos) {
-    return json::object();
-  }
-  json body = json::parse(req.body, nullptr, /*allow_exceptions=*/false);
-  if (body.is_discarded()) throw std::invalid_argument("the body is not valid JSON");
-  if (!body.is_object()) throw std::invalid_argument("the body must be a JSON object");
-  for (const auto& item : body.items()) {
-    bool known = false;
-    for (const std::string& name : allowed) known = known || item.key() == name;
-    if (!known) throw std::invalid_argument("unknown field '" + item.key() + "'");
-  }
-  for (const std::string& name : required) {
-    if (!body.contains(name)) throw std::invalid_argument("missing field '" + name + "'");
-  }
-  return body;
+// One chunk of a chunked response body.
+std::string chunk(std::string_view data) {
+  static const char* const kHex = "0123456789abcdef";
+  std::string size;
+  for (std::size_t n = data.size(); n > 0 || size.empty(); n /= 16) size.insert(size.begin(), kHex[n % 16]);
+  std::string out = size + "\r\n";
+  out += data;
+  out += "\r\n";
+  return out;
 }
 
-double number_field(const json& body, const char* name) {
-  const json& v = body.at(name);
-  if (!v.is_number()) throw std::invalid_argument(std::string("'") + name + "' must be a number");
-  const double x = v.get<double>();
-  if (!std::isfinite(x)) throw std::invalid_argument(std::string("'") + name + "' must be finite");
-  return x;
+std::string_view view(beast::string_view s) { return {s.data(), s.size()}; }
+
+// Whether a read failed on what the client sent (answered with 400), rather than on the
+// connection: the client left, a socket error, or the deadline closed the socket.
+bool is_malformed(const error_code& ec) {
+  return ec.category() == http::make_error_code(http::error::bad_target).category() &&
+         ec != http::error::end_of_stream && ec != http::error::partial_message;
+}
+
+Response run_on_session(TrainingSession& session, const Command& command) {
+  try {
+    return json_response(200, status_to_json(run_command(session, command)));
+  } catch (const std::invalid_argument& e) {
+    return error_response(400, e.what());
+  } catch (const CommandRefused& e) {
+    return error_response(409, e.what());
+  } catch (const std::exception& e) {
+    return error_response(503, e.what());
+  }
+}
+
+// The connections this process can hold: max_connections, or fewer when the open-file limit
+// is lower.
+std::size_t connection_cap(std::size_t max_connections) {
+  rlimit limit{};
+  if (::getrlimit(RLIMIT_NOFILE, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY) {
+    return max_connections;
+  }
+  const auto files = static_cast<std::size_t>(limit.rlim_cur);
+  const std::size_t usable = files > 2 * kReservedFiles ? files - kReservedFiles : files / 2;
+  return std::min(max_connections, usable);
+}
+
+tcp::endpoint resolve(asio::io_context& io, const std::string& host, int port) {
+  error_code ec;
+  const auto address = asio::ip::make_address(host, ec);
+  if (!ec) return {address, static_cast<std::uint16_t>(port)};
+  tcp::resolver resolver(io);
+  const auto found = resolver.resolve(host, std::to_string(port), ec);
+  if (ec || found.empty()) throw std::runtime_error("cannot listen on " + host + ": unknown host");
+  return *found.begin();
 }
 
 }  // namespace
@@ -109,9 +136,12 @@ void ServerConfig::validate() const {
       throw std::invalid_argument("the token may hold only printable ASCII without ;&#%+ or spaces");
     }
   }
-  if (threads < 4) throw std::invalid_argument("threads must be at least 4");
-  if (max_event_streams + 2 > threads) {
-    throw std::invalid_argument("max_event_streams must leave at least 2 threads for commands");
+  if (threads < 1 || threads > 256) throw std::invalid_argument("threads must be in [1, 256]");
+  if (max_connections < max_event_streams + 8) {
+    throw std::invalid_argument("max_connections must exceed max_event_streams by at least 8");
+  }
+  if (anonymous_timeout.count() <= 0 || idle_timeout.count() <= 0) {
+    throw std::invalid_argument("the timeouts must be positive");
   }
 }
 
@@ -137,198 +167,436 @@ bool tokens_equal(const std::string& a, const std::string& b) {
   return diff == 0;
 }
 
-struct HttpServer::Impl {
-  Impl(TrainingSession& s, ServerConfig c) : session(s), config(std::move(c)) {}
+namespace {
 
-  void routes() {
-    const std::size_t threads = config.threads;
-    server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
-    // SO_REUSEADDR only: the library's default adds SO_REUSEPORT, which would let a second
-    // process bind the same port and take over some of the robot's connections.
-    // The socket is remembered so that its listen backlog can be raised after the bind.
-    server.set_socket_options([this](socket_t sock) {
-      int yes = 1;
-      setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
-      // Accepted sockets inherit it: a response written in pieces is not held back by Nagle's
-      // algorithm waiting for the client's delayed ACK (40 ms per keep-alive request, measured).
-      setsockopt(sock, IPPROTO_TCP, TCP_NODELAY, &yes, sizeof yes);
-      listen_socket = sock;
-    });
-    server.set_payload_max_length(kMaxReadBytes);
-    server.set_keep_alive_max_count(1000);
-    server.set_read_timeout(10, 0);
-    server.set_write_timeout(10, 0);
+class HttpConnection;
 
-    server.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
-      if (!tokens_equal(presented_token(req), config.token)) {
-        send_error(res, 401, "a valid access token is needed (see the URL fido serve printed)");
-        return httplib::Server::HandlerResponse::Handled;
-      }
-      return httplib::Server::HandlerResponse::Unhandled;
-    });
-    // Errors the library raises itself (413 for a huge body, 400 for a bad request line) get a
-    // JSON message like ours; an oversized body is a bad request here (docs/protocol.md).
-    server.set_error_handler([](const httplib::Request&, httplib::Response& res) {
-      if (!res.body.empty()) return;
-      if (res.status == 413) {
-        send_error(res, 400, "the body is larger than " + std::to_string(kMaxBodyBytes) + " bytes");
-      } else if (res.status == 404) {
-        send_error(res, 404, "no such path");
-      } else {
-        send_error(res, res.status, "bad request");
-      }
-    });
-    server.set_exception_handler(
-        [](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
-          try {
-            std::rethrow_exception(ep);
-          } catch (const std::exception& e) {
-            send_error(res, 500, e.what());
-          } catch (...) {
-            send_error(res, 500, "internal error");
-          }
-        });
+// Everything below runs on the server's one I/O thread, except what is posted to the workers.
+struct ServerState {
+  ServerState(TrainingSession& s, ServerConfig c)
+      : session(s),
+        config(std::move(c)),
+        cap(connection_cap(config.max_connections)),
+        workers(config.threads) {}
 
-    for (const WebAsset& asset : web_assets()) {
-      const std::string path = asset.name == "index.html" ? "/" : "/" + std::string(asset.name);
-      server.Get(path, [this, &asset](const httplib::Request&, httplib::Response& res) {
-        // The page's own asset loads and calls then carry the token without putting it in URLs.
-        res.set_header("Set-Cookie", std::string(kCookieName) + "=" + config.token +
-                                         "; Path=/; HttpOnly; SameSite=Strict");
-        res.set_header("Cache-Control", "no-store");
-        res.set_header("X-Content-Type-Options", "nosniff");
-        res.set_content(asset.body.data(), asset.body.size(), std::string(asset.content_type).c_str());
-      });
-    }
-
-    server.Get("/api/status", [this](const httplib::Request&, httplib::Response& res) {
-      send_json(res, 200, status_to_json(session.status()));
-    });
-    server.Get("/api/world", [this](const httplib::Request&, httplib::Response& res) {
-      auto world = session.world_json();
-      if (!world) return send_error(res, 404, "this robot has no world to show");
-      res.set_header("Cache-Control", "no-store");
-      res.set_content(*world, "application/json");
-    });
-    command("/api/reward", {"reward"}, {"reward"}, [this](const json& body) {
-      return session.reward(number_field(body, "reward"));
-    });
-    command("/api/mode", {"mode"}, {"mode"}, [this](const json& body) {
-      const json& v = body.at("mode");
-      const auto mode = v.is_string() ? parse_mode(v.get<std::string>()) : std::nullopt;
-      if (!mode) throw std::invalid_argument("'mode' must be \"train\", \"run\" or \"paused\"");
-      return session.set_mode(*mode);
-    });
-    command("/api/stop", {}, {}, [this](const json&) { return session.set_mode(Mode::paused); });
-    command("/api/save", {}, {}, [this](const json&) { return session.save(); });
-    command("/api/load", {}, {}, [this](const json&) { return session.load(); });
-    command("/api/reset", {}, {}, [this](const json&) { return session.reset(); });
-    command("/api/world", {"object", "x", "y"}, {"object", "x", "y"}, [this](const json& body) {
-      const json& object = body.at("object");
-      if (!object.is_string()) throw std::invalid_argument("'object' must be a string");
-      const double x = number_field(body, "x"), y = number_field(body, "y");
-      if (std::abs(x) > kMaxCoordinate || std::abs(y) > kMaxCoordinate) {
-        throw std::invalid_argument("x and y must be within ±10000");
-      }
-      return session.move_object(object.get<std::string>(), {x, y});
-    });
-    server.Get("/api/events", [this](const httplib::Request&, httplib::Response& res) {
-      events(res);
-    });
-  }
-
-  template <class Handler>
-  void command(const std::string& path, Fields allowed, Fields required, Handler handler) {
-    server.Post(path, [this, allowed, required, handler](const httplib::Request& req,
-                                                          httplib::Response& res) {
-      try {
-        const json body = parse_body(req, allowed, required);
-        send_json(res, 200, status_to_json(handler(body)));
-      } catch (const std::invalid_argument& e) {
-        send_error(res, 400, e.what());
-      } catch (const CommandRefused& e) {
-        send_error(res, 409, e.what());
-      } catch (const std::exception& e) {
-        send_error(res, 503, e.what());
-      }
-    });
-  }
-
-  void events(httplib::Response& res) {
-    if (open_streams.fetch_add(1) >= config.max_event_streams) {
-      open_streams.fetch_sub(1);
-      return send_error(res, 503, "too many open event streams");
-    }
-    res.set_header("Cache-Control", "no-store");
-    res.set_header("X-Accel-Buffering", "no");
-    struct Stream {
-      std::uint64_t sent = 0;
-      bool first = true;
-      std::chrono::steady_clock::time_point last_write = std::chrono::steady_clock::now();
-    };
-    auto stream = std::make_shared<Stream>();
-    res.set_chunked_content_provider(
-        "text/event-stream",
-        [this, stream](std::size_t, httplib::DataSink& sink) {
-          if (stopping) return false;
-          if (!stream->first) {
-            // Pace the stream, then wait for a change (or a ping's time).
-            std::this_thread::sleep_for(kEventInterval);
-            const auto waited = std::chrono::steady_clock::now() - stream->last_write;
-            const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(kPingInterval - waited);
-            const std::uint64_t now = session.wait_for_change(
-                stream->sent, std::max(std::chrono::milliseconds(1),
-                                       std::min(left, std::chrono::milliseconds(500))));
-            if (stopping) return false;
-            if (now == stream->sent) {
-              if (std::chrono::steady_clock::now() - stream->last_write < kPingInterval) return true;
-              static const char kPing[] = ": ping\n\n";
-              stream->last_write = std::chrono::steady_clock::now();
-              return sink.write(kPing, sizeof kPing - 1);
-            }
-          }
-          stream->first = false;
-          std::uint64_t version = 0;
-          const auto doc = session.snapshot_json(&version);
-          std::string message = "event: state\ndata: ";
-          message += *doc;
-          message += "\n\n";
-          stream->sent = version;
-          stream->last_write = std::chrono::steady_clock::now();
-          return sink.write(message.data(), message.size());
-        },
-        [this](bool) { open_streams.fetch_sub(1); });
-  }
+  void listen();
+  void accept();
+  void admit(tcp::socket socket);
+  // Closes the oldest connection that has not shown the token; false when there is none.
+  bool evict_one();
+  void tick();
+  void close_all();
 
   TrainingSession& session;
   ServerConfig config;
-  httplib::Server server;
+  const std::size_t cap;
+  // Declared first, destroyed last: the sockets and timers below belong to it.
+  asio::io_context io{1};
+  tcp::acceptor acceptor{io};
+  asio::steady_timer accept_retry{io};
+  asio::steady_timer ticker{io};
+  asio::thread_pool workers;
+  asio::thread_pool stop_lane{1};
+  // Open connections, oldest first: those that have not shown the token yet, and the others.
+  std::list<std::shared_ptr<HttpConnection>> anonymous, trusted;
+  std::size_t streams = 0;
+  // The latest event as a chunk, built once per session version and shared by every stream.
+  std::uint64_t event_version = 0;
+  std::shared_ptr<const std::string> event_chunk;
   int bound_port = -1;
-  socket_t listen_socket = -1;
-  std::atomic<std::size_t> open_streams{0};
   std::atomic<bool> stopping{false};
   std::thread thread;
   bool started = false;
 };
 
+// One client connection: reads a request, answers it, and again while it is kept alive; or,
+// after GET /api/events, an event stream until the client leaves.
+class HttpConnection : public std::enable_shared_from_this<HttpConnection> {
+ public:
+  HttpConnection(ServerState& server, tcp::socket socket)
+      : server_(server), socket_(std::move(socket)), deadline_(server.io) {}
+
+  void start(std::list<std::shared_ptr<HttpConnection>>::iterator place) {
+    place_ = place;
+    read_head();
+  }
+  void close();
+  bool trusted() const { return trusted_; }
+  bool streaming() const { return streaming_; }
+  // Event streams: sends the latest event if this stream has not had it, or a ping when due.
+  void offer_event(std::uint64_t version, const std::shared_ptr<const std::string>& event);
+
+ private:
+  void arm(Clock::duration timeout);
+  void read_head();
+  void on_head(error_code ec);
+  void read_body();
+  void drain();
+  void on_request();
+  void answer(Response res);
+  void run_on_worker(Command command);
+  void start_stream();
+  void watch_stream();
+  void write_stream(std::shared_ptr<const std::string> bytes);
+  void trust();
+
+  ServerState& server_;
+  tcp::socket socket_;
+  asio::steady_timer deadline_;
+  beast::flat_buffer buffer_{kBufferLimit};
+  std::optional<http::request_parser<http::string_body>> parser_;
+  std::list<std::shared_ptr<HttpConnection>>::iterator place_;
+  std::optional<Response> early_;  // decided from the head alone: 401, or a body too large
+  std::uint64_t drain_left_ = 0;
+  bool keep_alive_ = false;
+  bool head_only_ = false;
+  Response reply_;
+  std::array<char, 8192> scratch_{};
+  bool trusted_ = false;  // has sent a request with the token
+  bool closed_ = false;
+  bool streaming_ = false;
+  bool writing_ = false;
+  std::uint64_t sent_version_ = 0;
+  Clock::time_point last_write_ = Clock::now();
+  std::shared_ptr<const std::string> out_;  // a stream write's bytes, while it is pending
+};
+
+void HttpConnection::close() {
+  if (closed_) return;
+  auto self = shared_from_this();  // the registry may hold the last reference
+  closed_ = true;
+  error_code ignored;
+  deadline_.cancel();
+  socket_.shutdown(tcp::socket::shutdown_both, ignored);
+  socket_.close(ignored);
+  if (streaming_) --server_.streams;
+  (trusted_ ? server_.trusted : server_.anonymous).erase(place_);
+}
+
+// Closes the connection unless the next step comes within `timeout`.
+void HttpConnection::arm(Clock::duration timeout) {
+  deadline_.expires_after(timeout);
+  deadline_.async_wait([self = shared_from_this()](error_code ec) {
+    // A wait that expired just before it was re-armed still runs: check the expiry.
+    if (!ec && !self->closed_ && self->deadline_.expiry() <= Clock::now()) self->close();
+  });
+}
+
+void HttpConnection::trust() {
+  if (trusted_) return;
+  server_.trusted.splice(server_.trusted.end(), server_.anonymous, place_);
+  trusted_ = true;
+}
+
+void HttpConnection::read_head() {
+  arm(trusted_ ? Clock::duration(server_.config.idle_timeout)
+               : Clock::duration(server_.config.anonymous_timeout));
+  parser_.emplace();
+  parser_->header_limit(kHeaderLimit);
+  parser_->body_limit(std::numeric_limits<std::uint64_t>::max());  // checked in on_head
+  early_.reset();
+  http::async_read_header(socket_, buffer_, *parser_,
+                          [self = shared_from_this()](error_code ec, std::size_t) { self->on_head(ec); });
+}
+
+void HttpConnection::on_head(error_code ec) {
+  if (closed_) return;
+  if (ec) {
+    if (!is_malformed(ec)) return close();
+    keep_alive_ = false;
+    head_only_ = false;
+    return answer(error_response(400, "bad request"));
+  }
+  const auto& req = parser_->get();
+  keep_alive_ = req.keep_alive();
+  head_only_ = req.method() == http::verb::head;
+  const RequestHead head{view(req.method_string()), view(req.target()),
+                         view(req[http::field::authorization]), view(req[http::field::cookie])};
+  if (tokens_equal(presented_token(head), server_.config.token)) {
+    trust();
+  } else {
+    early_ = error_response(401, "a valid access token is needed (see the URL fido serve printed)");
+  }
+  const auto length = parser_->content_length();
+  if (length && *length > kMaxBodyBytes) {
+    if (!early_) early_ = error_response(400, body_too_large());
+    drain_left_ = *length;
+    // A client that waits for "100 Continue" sends no body; one too large is cut off.
+    if (*length > kMaxDrainBytes || req[http::field::expect] == "100-continue") {
+      keep_alive_ = false;
+      return answer(std::move(*early_));
+    }
+    return drain();
+  }
+  if (parser_->is_done()) return on_request();
+  if (early_ && req[http::field::expect] == "100-continue") {
+    keep_alive_ = false;  // the client may or may not send the body now
+    return answer(std::move(*early_));
+  }
+  if (req[http::field::expect] == "100-continue") {
+    static const std::string kContinue = "HTTP/1.1 100 Continue\r\n\r\n";
+    asio::async_write(socket_, asio::buffer(kContinue),
+                      [self = shared_from_this()](error_code write_ec, std::size_t) {
+                        if (write_ec) return self->close();
+                        self->read_body();
+                      });
+    return;
+  }
+  read_body();
+}
+
+void HttpConnection::read_body() {
+  if (closed_) return;
+  parser_->body_limit(kMaxBodyBytes);  // a chunked body has no length to check in advance
+  http::async_read(socket_, buffer_, *parser_, [self = shared_from_this()](error_code ec, std::size_t) {
+    if (self->closed_) return;
+    if (ec == http::error::body_limit) {
+      self->keep_alive_ = false;
+      return self->answer(self->early_ ? std::move(*self->early_) : error_response(400, body_too_large()));
+    }
+    if (ec && !is_malformed(ec)) return self->close();
+    if (ec) {
+      self->keep_alive_ = false;
+      return self->answer(error_response(400, "bad request"));
+    }
+    self->on_request();
+  });
+}
+
+// Throws away the body of a request already refused (drain_left_ bytes), then answers it.
+void HttpConnection::drain() {
+  if (closed_) return;
+  const std::size_t buffered = static_cast<std::size_t>(
+      std::min<std::uint64_t>(drain_left_, buffer_.size()));
+  buffer_.consume(buffered);
+  drain_left_ -= buffered;
+  if (drain_left_ == 0) return answer(std::move(*early_));
+  const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(drain_left_, scratch_.size()));
+  socket_.async_read_some(asio::buffer(scratch_.data(), want),
+                          [self = shared_from_this()](error_code ec, std::size_t n) {
+                            if (ec || self->closed_) return self->close();
+                            self->drain_left_ -= n;
+                            self->drain();
+                          });
+}
+
+void HttpConnection::on_request() {
+  if (early_) return answer(std::move(*early_));
+  const auto& req = parser_->get();
+  const RequestHead head{view(req.method_string()), view(req.target()), {}, {}};
+  const Route r = route(head);
+  switch (r.kind) {
+    case Route::Kind::not_found: return answer(error_response(404, "no such path"));
+    case Route::Kind::asset: {
+      Response res{http::status::ok, 11};
+      // The page's own asset loads and calls then carry the token without putting it in URLs.
+      res.set(http::field::set_cookie, std::string(kCookieName) + "=" + server_.config.token +
+                                           "; Path=/; HttpOnly; SameSite=Strict");
+      res.set(http::field::cache_control, "no-store");
+      res.set("X-Content-Type-Options", "nosniff");
+      res.set(http::field::content_type, std::string(r.asset->content_type));
+      res.body() = std::string(r.asset->body);
+      return answer(std::move(res));
+    }
+    case Route::Kind::status:
+      return answer(json_response(200, status_to_json(server_.session.status())));
+    case Route::Kind::world: {
+      const auto world = server_.session.world_json();
+      if (!world) return answer(error_response(404, "this robot has no world to show"));
+      Response res{http::status::ok, 11};
+      res.set(http::field::cache_control, "no-store");
+      res.set(http::field::content_type, "application/json");
+      res.body() = *world;
+      return answer(std::move(res));
+    }
+    case Route::Kind::events:
+      if (head_only_) {
+        Response res{http::status::ok, 11};
+        res.set(http::field::content_type, "text/event-stream");
+        return answer(std::move(res));
+      }
+      return start_stream();
+    case Route::Kind::command:
+      try {
+        return run_on_worker(parse_command(r.command, req.body()));
+      } catch (const std::invalid_argument& e) {
+        return answer(error_response(400, e.what()));
+      }
+  }
+}
+
+void HttpConnection::answer(Response res) {
+  if (closed_) return;
+  res.version(parser_ && parser_->is_header_done() ? parser_->get().version() : 11);
+  res.keep_alive(keep_alive_);
+  res.prepare_payload();
+  if (head_only_) {
+    const auto size = res.body().size();
+    res.body().clear();
+    res.content_length(size);
+  }
+  reply_ = std::move(res);
+  arm(kWriteTimeout);
+  http::async_write(socket_, reply_, [self = shared_from_this()](error_code ec, std::size_t) {
+    if (self->closed_) return;
+    if (ec || !self->keep_alive_) return self->close();
+    self->read_head();
+  });
+}
+
+void HttpConnection::run_on_worker(Command command) {
+  deadline_.cancel();  // the session answers within its own command timeout
+  auto& pool = is_stop(command) ? server_.stop_lane : server_.workers;
+  asio::post(pool, [self = shared_from_this(), command = std::move(command)]() mutable {
+    Response res = run_on_session(self->server_.session, command);
+    // Hands the only reference back to the I/O thread, where connections are closed.
+    auto& io = self->server_.io;
+    asio::post(io, [self = std::move(self), res = std::move(res)]() mutable { self->answer(std::move(res)); });
+  });
+}
+
+void HttpConnection::start_stream() {
+  if (server_.streams >= server_.config.max_event_streams) {
+    return answer(error_response(503, "too many open event streams"));
+  }
+  streaming_ = true;
+  ++server_.streams;
+  deadline_.cancel();
+  std::uint64_t version = 0;
+  const auto doc = server_.session.snapshot_json(&version);
+  sent_version_ = version;
+  auto bytes = std::make_shared<std::string>(
+      "HTTP/1.1 200 OK\r\nContent-Type: text/event-stream\r\nCache-Control: no-store\r\n"
+      "X-Accel-Buffering: no\r\nTransfer-Encoding: chunked\r\n\r\n");
+  *bytes += chunk("event: state\ndata: " + *doc + "\n\n");
+  write_stream(std::move(bytes));
+  watch_stream();
+}
+
+// A stream's client sends nothing more; reading tells when it leaves.
+void HttpConnection::watch_stream() {
+  socket_.async_read_some(asio::buffer(scratch_), [self = shared_from_this()](error_code ec, std::size_t) {
+    if (ec || self->closed_) return self->close();
+    self->watch_stream();
+  });
+}
+
+void HttpConnection::write_stream(std::shared_ptr<const std::string> bytes) {
+  writing_ = true;
+  out_ = std::move(bytes);
+  last_write_ = Clock::now();
+  arm(kWriteTimeout);  // a client that stops reading is closed, not buffered for
+  asio::async_write(socket_, asio::buffer(*out_), [self = shared_from_this()](error_code ec, std::size_t) {
+    if (self->closed_) return;
+    if (ec) return self->close();
+    self->writing_ = false;
+    self->out_.reset();
+    self->deadline_.cancel();
+  });
+}
+
+void HttpConnection::offer_event(std::uint64_t version, const std::shared_ptr<const std::string>& event) {
+  if (!streaming_ || writing_ || closed_) return;
+  if (version != sent_version_) {
+    sent_version_ = version;
+    return write_stream(event);
+  }
+  if (Clock::now() - last_write_ >= kPingInterval) {
+    static const auto kPing = std::make_shared<const std::string>(chunk(": ping\n\n"));
+    write_stream(kPing);
+  }
+}
+
+}  // namespace
+
+struct HttpServer::Impl : ServerState {
+  using ServerState::ServerState;
+};
+
+void ServerState::listen() {
+  const tcp::endpoint endpoint = resolve(io, config.host, config.port);
+  error_code ec;
+  acceptor.open(endpoint.protocol(), ec);
+  // SO_REUSEADDR only, never SO_REUSEPORT, which would let a second process bind the same port
+  // and take over some of the robot's connections.
+  if (!ec) acceptor.set_option(tcp::acceptor::reuse_address(true), ec);
+  if (!ec) acceptor.bind(endpoint, ec);
+  if (!ec) acceptor.listen(asio::socket_base::max_listen_connections, ec);
+  if (ec) {
+    throw std::runtime_error("cannot listen on " + config.host + ":" + std::to_string(config.port) +
+                             " (in use, or not an address of this machine)");
+  }
+  bound_port = acceptor.local_endpoint().port();
+}
+
+void ServerState::accept() {
+  acceptor.async_accept([this](error_code ec, tcp::socket socket) {
+    if (stopping || !acceptor.is_open()) return;
+    if (!ec) {
+      admit(std::move(socket));
+      return accept();
+    }
+    // Out of files (or memory): make room, or wait a little rather than spin.
+    if (evict_one()) return accept();
+    accept_retry.expires_after(kAcceptRetry);
+    accept_retry.async_wait([this](error_code wait_ec) {
+      if (!wait_ec) accept();
+    });
+  });
+}
+
+void ServerState::admit(tcp::socket socket) {
+  error_code ignored;
+  // A response written in pieces must not wait for the client's delayed ACK (Nagle's algorithm
+  // cost 40 ms per kept-alive request, measured).
+  socket.set_option(tcp::no_delay(true), ignored);
+  if (anonymous.size() + trusted.size() >= cap && !evict_one()) {
+    socket.close(ignored);  // every connection has shown the token: the newcomer waits
+    return;
+  }
+  auto connection = std::make_shared<HttpConnection>(*this, std::move(socket));
+  anonymous.push_back(connection);
+  connection->start(std::prev(anonymous.end()));
+}
+
+bool ServerState::evict_one() {
+  if (anonymous.empty()) return false;
+  const auto oldest = anonymous.front();
+  oldest->close();
+  return true;
+}
+
+void ServerState::tick() {
+  if (streams > 0) {
+    std::uint64_t version = 0;
+    const auto doc = session.snapshot_json(&version);
+    if (!event_chunk || version != event_version) {
+      event_chunk = std::make_shared<const std::string>(chunk("event: state\ndata: " + *doc + "\n\n"));
+      event_version = version;
+    }
+    const std::vector<std::shared_ptr<HttpConnection>> open(trusted.begin(), trusted.end());
+    for (const auto& c : open) c->offer_event(event_version, event_chunk);
+  }
+  ticker.expires_after(kEventInterval);
+  ticker.async_wait([this](error_code ec) {
+    if (!ec && !stopping) tick();
+  });
+}
+
+void ServerState::close_all() {
+  error_code ignored;
+  acceptor.close(ignored);
+  accept_retry.cancel();
+  ticker.cancel();
+  for (auto* list : {&anonymous, &trusted}) {
+    while (!list->empty()) list->front()->close();
+  }
+}
+
 HttpServer::HttpServer(TrainingSession& session, ServerConfig config) {
   config.validate();
   impl_ = std::make_unique<Impl>(session, std::move(config));
-  impl_->routes();
-  const ServerConfig& c = impl_->config;
-  if (c.port == 0) {
-    impl_->bound_port = impl_->server.bind_to_any_port(c.host);
-  } else if (impl_->server.bind_to_port(c.host, c.port)) {
-    impl_->bound_port = c.port;
-  }
-  if (impl_->bound_port <= 0) {
-    throw std::runtime_error("cannot listen on " + c.host + ":" + std::to_string(c.port) +
-                             " (in use, or not an address of this machine)");
-  }
-  // The library listens with a backlog of 5: when many pages connect at once, the kernel drops
-  // the excess connection attempts and each one retries a full second later (measured: p99
-  // reward round trip 1 s with 50 clients). Listening again on the socket raises the backlog.
-  if (impl_->listen_socket >= 0) ::listen(impl_->listen_socket, SOMAXCONN);
+  impl_->listen();
 }
 
 HttpServer::~HttpServer() { stop(); }
@@ -336,15 +604,34 @@ HttpServer::~HttpServer() { stop(); }
 int HttpServer::port() const { return impl_->bound_port; }
 
 void HttpServer::start() {
-  if (impl_->started) return;
+  if (impl_->started || impl_->stopping) return;
   impl_->started = true;
-  impl_->thread = std::thread([this] { impl_->server.listen_after_bind(); });
+  asio::post(impl_->io, [this] {
+    impl_->accept();
+    impl_->tick();
+  });
+  impl_->thread = std::thread([this] { impl_->io.run(); });
 }
 
 void HttpServer::stop() {
   if (!impl_ || impl_->stopping.exchange(true)) return;
-  impl_->server.stop();
-  if (impl_->thread.joinable()) impl_->thread.join();
+  Impl& s = *impl_;
+  if (s.started) {
+    std::promise<void> closed;
+    asio::post(s.io, [&] {
+      s.close_all();
+      closed.set_value();
+    });
+    closed.get_future().wait();
+  } else {
+    s.close_all();
+  }
+  // Commands under way finish (each within the session's timeout); their answers find their
+  // connections closed.
+  s.workers.join();
+  s.stop_lane.join();
+  s.io.stop();
+  if (s.thread.joinable()) s.thread.join();
 }
 
 }  // namespace fido::serve

@@ -34,3 +34,14 @@ if(TARGET fido_cli)
   set_tests_properties(serve_browser_test PROPERTIES LABELS browser TIMEOUT 300
                        ENVIRONMENT "FIDO_ARTIFACTS=${PROJECT_BINARY_DIR}/browser-artifacts")
 endif()
+
+# STOP under attack (issue 14): the token holder's STOP and status under four attacks, with 5
+# honest clients. It measures latency, so like the load test it runs alone and unsanitized.
+add_executable(serve_stop_under_attack_test stop_under_attack_test.cpp)
+target_link_libraries(serve_stop_under_attack_test PRIVATE fido::serve fido::bench PkgConfig::HTTPLIB
+                      GTest::gtest GTest::gtest_main)
+target_include_directories(serve_stop_under_attack_test PRIVATE ${PROJECT_SOURCE_DIR}/src
+                           ${PROJECT_SOURCE_DIR}/tests)
+fido_set_warnings(serve_stop_under_attack_test)
+add_test(NAME serve_stop_under_attack_test COMMAND serve_stop_under_attack_test)
+set_tests_properties(serve_stop_under_attack_test PROPERTIES LABELS load RUN_SERIAL TRUE TIMEOUT 300)
