@@ -38,6 +38,9 @@ else()
 endif()
 option(FIDO_BUILD_SERVE "Build fido::serve and `fido serve` (needs Boost and libqrencode)"
        ${fido_serve_default})
+# The Python package `fido` (src/python): pybind11, Python 3 and NumPy from the interpreter in
+# Python3_EXECUTABLE; scripts/bootstrap.sh turns it on.
+option(FIDO_BUILD_PYTHON "Build the Python package fido (needs pybind11 and Python 3 with NumPy)" OFF)
 option(FIDO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FIDO_WERROR "Treat warnings as errors" OFF)
 option(FIDO_WITH_FILESYSTEM "Build save(path)/load(path); OFF for boards without a file system"
@@ -207,6 +210,14 @@ endif()
 
 if(FIDO_BOARD)
   add_subdirectory(boards/${FIDO_BOARD})
+endif()
+if(FIDO_BUILD_PYTHON)
+  # A sanitized extension cannot load into an interpreter that was not started with the sanitizer
+  # runtime; a board has no Python.
+  if(FIDO_SANITIZE OR FIDO_BOARD OR NOT FIDO_WITH_FILESYSTEM)
+    message(FATAL_ERROR "FIDO_BUILD_PYTHON needs a host build with FIDO_WITH_FILESYSTEM, without FIDO_SANITIZE")
+  endif()
+  add_subdirectory(src/python)
 endif()
 if(FIDO_BUILD_EXAMPLES)
   add_subdirectory(examples)
