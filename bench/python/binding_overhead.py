@@ -7,7 +7,8 @@ state j % dims), as the C++ micro-benchmark does, so both time a learner in the 
 choose_action is timed for a state passed as a list, a tuple and a NumPy array, cycling through
 1024 pre-drawn states: the median over --repetitions of --calls calls each. With --cxx, the C++
 figure is BM_ControlSystem_Choose of fido_bench_micro (median of 5 repetitions) and the overhead is
-the difference. The target is an overhead of at most 3 us.
+the difference. The target is an overhead of at most 3 us. Times are this thread's CPU time (both
+sides), which a shared machine's other load disturbs far less than wall time; --wall for wall time.
 
     python3 bench/python/binding_overhead.py --cxx build/bench/fido_bench_micro
 (with PYTHONPATH=build/python, or the package installed).
@@ -18,6 +19,7 @@ import random
 import statistics
 import subprocess
 import sys
+import time
 import timeit
 
 import numpy as np
@@ -41,16 +43,16 @@ def warmed_learner(state_dims, action_dims, seed=1):
     return learner, rng
 
 
-def time_per_call(function, states, calls, repetitions):
+def time_per_call(function, states, calls, repetitions, timer):
     """Median seconds per call of function(state), cycling through `states`."""
     count = len(states)
     loop = "for i in range(calls): f(states[i % count])"
     times = timeit.repeat(loop, globals={"f": function, "states": states, "calls": calls, "count": count},
-                          number=1, repeat=repetitions)
+                          number=1, repeat=repetitions, timer=timer)
     return statistics.median(times) / calls
 
 
-def cxx_choose_us(binary, state_dims, action_dims):
+def cxx_choose_us(binary, state_dims, action_dims, wall):
     name = f"BM_ControlSystem_Choose/state_dims:{state_dims}/action_dims:{action_dims}"
     out = subprocess.run([binary, f"--benchmark_filter=^{name}$", "--benchmark_repetitions=5",
                           "--benchmark_report_aggregates_only=true", "--benchmark_format=json"],
@@ -60,7 +62,7 @@ def cxx_choose_us(binary, state_dims, action_dims):
     runs = json.loads(out)["benchmarks"]
     median = next(r for r in runs if r.get("aggregate_name") == "median")
     scale = {"ns": 1e-3, "us": 1.0, "ms": 1e3}[median["time_unit"]]
-    return median["real_time"] * scale
+    return median["real_time" if wall else "cpu_time"] * scale
 
 
 def main(argv=None):
@@ -69,13 +71,15 @@ def main(argv=None):
     parser.add_argument("--shapes", default="1x1,16x1,4x4", help="state x action dims, comma separated")
     parser.add_argument("--calls", type=int, default=20000)
     parser.add_argument("--repetitions", type=int, default=5)
+    parser.add_argument("--wall", action="store_true", help="wall time instead of CPU time")
     parser.add_argument("--quick", action="store_true", help="a few calls only (a smoke run)")
     args = parser.parse_args(argv)
     if args.quick:
         args.calls, args.repetitions = 200, 1
 
     print(f"fido {fido.__version__}, Python {sys.version.split()[0]}, NumPy {np.__version__}; "
-          f"median of {args.repetitions} x {args.calls} calls")
+          f"median of {args.repetitions} x {args.calls} calls, {'wall' if args.wall else 'CPU'} time")
+    timer = time.perf_counter if args.wall else time.thread_time
     print("| shape | input | Python choose_action | C++ choose_action | overhead |")
     print("|---|---|---|---|---|")
     worst = 0.0
@@ -84,9 +88,9 @@ def main(argv=None):
         learner, rng = warmed_learner(state_dims, action_dims)
         lists = [[rng.random() for _ in range(state_dims)] for _ in range(POOL)]
         inputs = {"list": lists, "tuple": [tuple(s) for s in lists], "ndarray": [np.array(s) for s in lists]}
-        cxx = cxx_choose_us(args.cxx, state_dims, action_dims) if args.cxx else None
+        cxx = cxx_choose_us(args.cxx, state_dims, action_dims, args.wall) if args.cxx else None
         for kind, states in inputs.items():
-            python_us = 1e6 * time_per_call(learner.choose_action, states, args.calls, args.repetitions)
+            python_us = 1e6 * time_per_call(learner.choose_action, states, args.calls, args.repetitions, timer)
             overhead = python_us - cxx if cxx is not None else None
             if overhead is not None:
                 worst = max(worst, overhead)
