@@ -101,6 +101,9 @@ int run_serve(const ServeOptions& options, const Environment& env) {
   sigaddset(&signals, SIGINT);
   sigaddset(&signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  // A file-size limit (RLIMIT_FSIZE) must fail a save with EFBIG, reported in the status, rather
+  // than kill the program that is driving the robot.
+  signal(SIGXFSZ, SIG_IGN);
 
   serve::TrainingSession session(std::move(robot), config);
   serve::HttpServer server(session, server_config);

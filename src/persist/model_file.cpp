@@ -29,37 +29,91 @@ namespace {
 
 }  // namespace
 
-void write_file_atomically(const std::filesystem::path& file, std::span<const std::uint8_t> bytes) {
-  // The name is unique to this process and call, and O_EXCL refuses to reuse a file that another
-  // writer left behind, so two savers can never rename each other's half-written file into place.
-  static std::atomic<unsigned> counter{0};
-  std::filesystem::path tmp = file;
 #if defined(FIDO_HAVE_POSIX_IO)
-  tmp += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter.fetch_add(1));
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) io_fail(tmp, "cannot create");
+namespace {
+
+// Writes all of `bytes` to `fd`; false (errno set) on failure.
+bool write_all(int fd, std::span<const std::uint8_t> bytes) {
   std::size_t written = 0;
   while (written < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
     if (n < 0) {
       if (errno == EINTR) continue;
-      const int saved = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      errno = saved;
-      io_fail(tmp, "cannot write");
+      return false;
     }
     written += static_cast<std::size_t>(n);
   }
-  const bool synced = ::fsync(fd) == 0;
-  const int sync_error = errno;
-  const bool closed = ::close(fd) == 0;
-  if (!synced || !closed) {
-    const int saved = synced ? errno : sync_error;
+  return true;
+}
+
+// Writes and flushes `bytes` to a new file in `folder` that has no name yet (Linux's O_TMPFILE),
+// then names it `tmp`. A crash before that leaves nothing behind. Returns false when the system
+// or the file system cannot make such a file, so that the caller writes a named one instead;
+// throws ModelError when writing fails.
+bool write_unnamed(const std::filesystem::path& folder, const std::filesystem::path& tmp,
+                   std::span<const std::uint8_t> bytes) {
+#if defined(O_TMPFILE)
+  const int fd = ::open(folder.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0644);
+  if (fd < 0) return false;
+  if (!write_all(fd, bytes) || ::fsync(fd) != 0) {
+    const int saved = errno;
+    ::close(fd);
+    errno = saved;
+    io_fail(tmp, "cannot write");
+  }
+  const std::string self = "/proc/self/fd/" + std::to_string(fd);
+  const bool linked = ::linkat(AT_FDCWD, self.c_str(), AT_FDCWD, tmp.c_str(), AT_SYMLINK_FOLLOW) == 0;
+  ::close(fd);
+  return linked;
+#else
+  (void)folder, (void)tmp, (void)bytes;
+  return false;
+#endif
+}
+
+void write_named(const std::filesystem::path& tmp, std::span<const std::uint8_t> bytes) {
+  // O_EXCL refuses to reuse a file that another writer left behind, so two savers can never
+  // rename each other's half-written file into place.
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) io_fail(tmp, "cannot create");
+  if (!write_all(fd, bytes) || ::fsync(fd) != 0) {
+    const int saved = errno;
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    errno = saved;
+    io_fail(tmp, "cannot write");
+  }
+  if (::close(fd) != 0) {
+    const int saved = errno;
     ::unlink(tmp.c_str());
     errno = saved;
     io_fail(tmp, "cannot flush");
   }
+}
+
+// Flushes the folder's entries, so that a power cut after the rename cannot bring back the old
+// file. A file system that cannot flush folders says EINVAL; nothing more can be done there.
+void sync_folder(const std::filesystem::path& folder, const std::filesystem::path& file) {
+  const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) io_fail(file, "replaced, but cannot open its folder to flush it");
+  const bool synced = ::fsync(fd) == 0 || errno == EINVAL;
+  const int saved = errno;
+  ::close(fd);
+  errno = saved;
+  if (!synced) io_fail(file, "replaced, but cannot flush its folder");
+}
+
+}  // namespace
+#endif
+
+void write_file_atomically(const std::filesystem::path& file, std::span<const std::uint8_t> bytes) {
+  // The temporary name is unique to this process and call.
+  static std::atomic<unsigned> counter{0};
+  std::filesystem::path tmp = file;
+#if defined(FIDO_HAVE_POSIX_IO)
+  tmp += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter.fetch_add(1));
+  const std::filesystem::path folder = file.has_parent_path() ? file.parent_path() : ".";
+  if (!write_unnamed(folder, tmp, bytes)) write_named(tmp, bytes);
 #else
   tmp += ".tmp-" + std::to_string(counter.fetch_add(1));
   {
@@ -80,6 +134,9 @@ void write_file_atomically(const std::filesystem::path& file, std::span<const st
     std::filesystem::remove(tmp, ignored);
     throw ModelError(file.string() + ": cannot replace: " + ec.message());
   }
+#if defined(FIDO_HAVE_POSIX_IO)
+  sync_folder(folder, file);
+#endif
 }
 
 std::vector<std::uint8_t> read_file(const std::filesystem::path& file) {

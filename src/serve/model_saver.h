@@ -22,6 +22,7 @@ class ModelSaver {
     std::string error;          // for a failed one
   };
 
+  // Removes the temporary files that writers of `file` killed mid-save left behind.
   explicit ModelSaver(std::filesystem::path file);
   // Finishes the queued write, then stops.
   ~ModelSaver();

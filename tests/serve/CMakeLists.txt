@@ -12,6 +12,13 @@ if(TARGET fido_cli)
   target_link_libraries(serve_program_test PRIVATE nlohmann_json::nlohmann_json PkgConfig::HTTPLIB)
   add_dependencies(serve_program_test fido_cli)
   target_compile_definitions(serve_program_test PRIVATE FIDO_CLI_PATH="$<TARGET_FILE:fido_cli>")
+
+  # Crash safety (issue 14): SIGKILL while saving, 100 times; a full disk (RLIMIT_FSIZE).
+  fido_test(serve_crash_safety_test crash_safety_test.cpp)
+  target_link_libraries(serve_crash_safety_test PRIVATE nlohmann_json::nlohmann_json
+                        PkgConfig::HTTPLIB)
+  add_dependencies(serve_crash_safety_test fido_cli)
+  target_compile_definitions(serve_crash_safety_test PRIVATE FIDO_CLI_PATH="$<TARGET_FILE:fido_cli>")
 endif()
 
 # The load test measures latency, so it runs alone (RUN_SERIAL) and not under the sanitizers.

@@ -4,7 +4,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -25,23 +25,33 @@ namespace fido::serve::testing {
 
 class ServerProcess {
  public:
-  // Starts `binary serve args...` with stdout and stderr in files under `dir`.
+  // Starts `binary serve args...` with stdout and stderr in files under `dir`, and, when given, the
+  // file-size limit (RLIMIT_FSIZE, bytes) that stands in for a full disk.
   ServerProcess(const std::string& binary, const std::vector<std::string>& args,
-                const std::filesystem::path& dir)
+                const std::filesystem::path& dir, std::optional<rlim_t> file_size_limit = {})
       : out_(dir / "serve.out"), err_(dir / "serve.err") {
     std::vector<std::string> argv_text = {binary, "serve"};
     argv_text.insert(argv_text.end(), args.begin(), args.end());
     std::vector<char*> argv;
     for (std::string& a : argv_text) argv.push_back(a.data());
     argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 1, out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&actions, 2, err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int rc = posix_spawn(&pid_, binary.c_str(), &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    if (rc != 0) throw std::runtime_error("cannot start " + binary);
+    // Emptied here, before the child starts, so that nothing reads a previous run's start-up line.
+    std::ofstream(out_, std::ios::trunc);
+    std::ofstream(err_, std::ios::trunc);
+    // Between fork and exec the child calls only async-signal-safe functions.
+    pid_ = ::fork();
+    if (pid_ < 0) throw std::runtime_error("cannot start " + binary);
+    if (pid_ == 0) {
+      if (file_size_limit) {
+        const rlimit limit{*file_size_limit, *file_size_limit};
+        if (::setrlimit(RLIMIT_FSIZE, &limit) != 0) ::_exit(126);
+      }
+      ::dup2(::open("/dev/null", O_RDONLY), 0);
+      ::dup2(::open(out_.c_str(), O_WRONLY), 1);
+      ::dup2(::open(err_.c_str(), O_WRONLY), 2);
+      ::execve(binary.c_str(), argv.data(), environ);
+      ::_exit(127);
+    }
   }
   ~ServerProcess() {
     if (pid_ > 0 && !reaped_) {
