@@ -1,31 +1,28 @@
-// The public ControlSystem API as a robot program uses it: calling conventions, the action box,
-// argument and config validation, stats(), reset(), copy and move.
+// What only the ControlSystem has, as a robot program uses it: the action box, config
+// validation, its stats, learn() and adapt_architecture(). The Learner contract it shares with the
+// other learners (calls, bad calls, reset, copy, move) is learner_contract_test.cpp.
 #include "fido/control_system.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <span>
 #include <stdexcept>
 #include <string>
-#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "fido/learner.h"
 #include "fido/rng.h"
-#include "fido/scalar.h"
-
-#include "api/run_isolated.h"
+#include "support/drive.h"
 
 namespace {
-#if defined(FIDO_TEST_CAN_FORK)
-using fido::testing::run_isolated;
-#endif
+
+using fido::testing::bits;
+using fido::testing::drive;
+using fido::testing::random_state;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -44,49 +41,6 @@ fido::ControlSystemConfig small_config(std::uint64_t seed = 7) {
   return make_config(2, {-1.0}, {1.0}, seed);
 }
 
-std::vector<double> random_state(fido::Rng& rng, std::size_t dims) {
-  std::vector<double> s(dims);
-  for (double& v : s) v = rng.uniform(-1.0, 1.0);
-  return s;
-}
-
-// The exact bit patterns, so that -0.0 != 0.0 and NaN == NaN of the same payload.
-std::vector<std::uint64_t> bits(const std::vector<double>& values) {
-  std::vector<std::uint64_t> out;
-  out.reserve(values.size());
-  for (double v : values) out.push_back(std::bit_cast<std::uint64_t>(v));
-  return out;
-}
-
-// What a learner did over a run of steps: every chosen and every greedy action, in order.
-struct Trace {
-  std::vector<std::vector<std::uint64_t>> chosen, best;
-};
-
-// Drives `learner` for `steps` choose_action/best_action/reward rounds with inputs drawn from
-// `input_seed`, so that two learners given the same seed see the same world.
-Trace drive(fido::Learner& learner, std::size_t state_dims, std::uint64_t input_seed, int steps) {
-  fido::Rng world(input_seed);
-  Trace t;
-  std::vector<double> state = random_state(world, state_dims);
-  for (int i = 0; i < steps; ++i) {
-    t.chosen.push_back(bits(learner.choose_action(state)));
-    t.best.push_back(bits(learner.best_action(state)));
-    const double r = world.uniform(-1.0, 1.0);
-    state = random_state(world, state_dims);
-    learner.reward(r, state);
-  }
-  return t;
-}
-
-void expect_same_trace(const Trace& a, const Trace& b) {
-  ASSERT_EQ(a.chosen.size(), b.chosen.size());
-  for (std::size_t i = 0; i < a.chosen.size(); ++i) {
-    ASSERT_EQ(a.chosen[i], b.chosen[i]) << "choose_action differs at step " << i;
-    ASSERT_EQ(a.best[i], b.best[i]) << "best_action differs at step " << i;
-  }
-}
-
 void expect_inside(const std::vector<double>& action, const fido::ControlSystemConfig& c,
                    const char* what, int step) {
   ASSERT_EQ(action.size(), c.action_min.size()) << what << " at step " << step;
@@ -95,61 +49,6 @@ void expect_inside(const std::vector<double>& action, const fido::ControlSystemC
         << what << " at step " << step << ": action[" << d << "] = " << action[d] << " is outside ["
         << c.action_min[d] << ", " << c.action_max[d] << "]";
   }
-}
-
-// ------------------------------------------------------------------------------------------------
-// Calling conventions
-
-TEST(ControlSystemCalls, VectorSpanAndBracedListGiveTheSameActions) {
-  fido::ControlSystem by_vector(small_config());
-  fido::ControlSystem by_list(small_config());
-  fido::ControlSystem by_span(small_config());
-  const std::vector<double> s = {0.5, 0.2};
-  const std::vector<double> next = {-0.1, 0.3};
-  for (int i = 0; i < 5; ++i) {
-    const std::vector<double> a = by_vector.choose_action(s);
-    const std::vector<double> b = by_list.choose_action({0.5, 0.2});
-    const std::vector<double> c = by_span.choose_action(std::span<const double>(s));
-    ASSERT_EQ(a.size(), 1u);
-    EXPECT_EQ(bits(a), bits(b));
-    EXPECT_EQ(bits(a), bits(c));
-    EXPECT_EQ(bits(by_vector.best_action(s)), bits(by_list.best_action({0.5, 0.2})));
-    by_vector.reward(0.25, next);
-    by_list.reward(0.25, {-0.1, 0.3});
-    by_span.reward(0.25, std::span<const double>(next));
-  }
-  EXPECT_EQ(by_vector.stats().rewards, 5u);
-  EXPECT_EQ(by_vector.to_bytes(), by_list.to_bytes());
-  EXPECT_EQ(by_vector.to_bytes(), by_span.to_bytes());
-}
-
-TEST(ControlSystemCalls, WorkThroughLearnerReference) {
-  fido::ControlSystem direct(small_config());
-  fido::ControlSystem behind(small_config());
-  fido::Learner& learner = behind;
-  const std::vector<double> s = {0.5, 0.2};
-  for (int i = 0; i < 5; ++i) {
-    EXPECT_EQ(bits(learner.choose_action({0.5, 0.2})), bits(direct.choose_action(s)));
-    EXPECT_EQ(bits(learner.best_action({0.5, 0.2})), bits(direct.best_action(s)));
-    learner.reward(-0.5, {0.1, 0.1});
-    direct.reward(-0.5, {0.1, 0.1});
-  }
-  const std::vector<double> v = {0.0, -0.7};
-  EXPECT_EQ(bits(learner.choose_action(v)), bits(direct.choose_action(v)));
-  EXPECT_EQ(bits(learner.best_action(v)), bits(direct.best_action(v)));
-  learner.reward(1.0, v);
-  direct.reward(1.0, v);
-  EXPECT_EQ(learner.stats().rewards, 6u);
-  EXPECT_EQ(behind.to_bytes(), direct.to_bytes());
-}
-
-TEST(ControlSystemCalls, BestActionChangesNothing) {
-  fido::ControlSystem cs(small_config());
-  drive(cs, 2, 3, 20);
-  const auto before = cs.to_bytes();
-  const auto first = cs.best_action({0.3, -0.3});
-  for (int i = 0; i < 5; ++i) EXPECT_EQ(bits(cs.best_action({0.3, -0.3})), bits(first));
-  EXPECT_EQ(cs.to_bytes(), before);
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -249,7 +148,8 @@ TEST(ControlSystemBoxEdge, ActionsSpreadOverABoxWiderThanTheLargestDouble) {
 }
 
 // ------------------------------------------------------------------------------------------------
-// Bad calls throw std::invalid_argument and change nothing
+// learn()'s bad calls throw std::invalid_argument and change nothing (the fixture's learner has a
+// history)
 
 class ControlSystemBadCall : public ::testing::Test {
  protected:
@@ -263,114 +163,6 @@ class ControlSystemBadCall : public ::testing::Test {
   }
   fido::ControlSystem cs_{small_config()};
 };
-
-TEST_F(ControlSystemBadCall, WrongStateDimension) {
-  const std::vector<double> none, one = {0.1}, three = {0.1, 0.2, 0.3};
-  expect_rejected([&] { cs_.choose_action(none); }, "choose_action({})");
-  expect_rejected([&] { cs_.choose_action(one); }, "choose_action(1 value)");
-  expect_rejected([&] { cs_.choose_action(three); }, "choose_action(3 values)");
-  expect_rejected([&] { cs_.choose_action({0.1, 0.2, 0.3}); }, "choose_action braced 3 values");
-  expect_rejected([&] { (void)cs_.best_action(one); }, "best_action(1 value)");
-  expect_rejected([&] { (void)cs_.best_action(three); }, "best_action(3 values)");
-  cs_.choose_action({0.0, 0.0});
-  expect_rejected([&] { cs_.reward(0.5, one); }, "reward(new_state of 1 value)");
-  expect_rejected([&] { cs_.reward(0.5, three); }, "reward(new_state of 3 values)");
-  expect_rejected([&] { cs_.reward(0.5, none); }, "reward(empty new_state)");
-}
-
-TEST_F(ControlSystemBadCall, NonFiniteState) {
-  for (double bad : {kNaN, kInf, -kInf}) {
-    for (std::size_t i = 0; i < 2; ++i) {
-      std::vector<double> s = {0.1, 0.2};
-      s[i] = bad;
-      expect_rejected([&] { cs_.choose_action(s); }, "choose_action(non-finite)");
-      expect_rejected([&] { (void)cs_.best_action(s); }, "best_action(non-finite)");
-    }
-  }
-}
-
-// Regression: in a float build a finite double above FLT_MAX used to become inf in the cast to
-// the internal scalar. It must be refused there, and stay legal where the scalar is double.
-TEST_F(ControlSystemBadCall, StateBeyondTheScalarRange) {
-  const double huge = std::nextafter(static_cast<double>(std::numeric_limits<float>::max()), kInf);
-  for (double v : {huge, -huge, 1e300}) {
-    if constexpr (std::is_same_v<fido::Scalar, float>) {
-      expect_rejected([&] { cs_.choose_action({v, 0.0}); }, "choose_action(beyond FLT_MAX)");
-      expect_rejected([&] { (void)cs_.best_action({0.0, v}); }, "best_action(beyond FLT_MAX)");
-      cs_.choose_action({0.4, 0.4});
-      expect_rejected([&] { cs_.reward(0.5, {v, 0.0}); }, "reward(new_state beyond FLT_MAX)");
-      cs_.reward(0.5, {0.0, 0.0});
-    } else {
-      EXPECT_NO_THROW(cs_.choose_action({v, 0.0}));
-      EXPECT_NO_THROW(cs_.reward(0.5, {0.0, 0.0}));
-    }
-  }
-  const double largest = static_cast<double>(std::numeric_limits<float>::max());
-  EXPECT_NO_THROW(cs_.choose_action({largest, -largest}));
-  EXPECT_NO_THROW(cs_.reward(0.5, {0.0, 0.0}));
-}
-
-TEST_F(ControlSystemBadCall, NonFiniteRewardOrNewState) {
-  cs_.choose_action({0.4, 0.4});
-  for (double bad : {kNaN, kInf, -kInf}) {
-    expect_rejected([&] { cs_.reward(bad, {0.0, 0.0}); }, "reward(non-finite reward)");
-    expect_rejected([&] { cs_.reward(0.5, {bad, 0.0}); }, "reward(non-finite new_state[0])");
-    expect_rejected([&] { cs_.reward(0.5, {0.0, bad}); }, "reward(non-finite new_state[1])");
-  }
-  // The pending action survived the rejected calls and is still rewarded normally.
-  fido::ControlSystem twin(small_config());
-  drive(twin, 2, 11, 30);
-  twin.choose_action({0.4, 0.4});
-  cs_.reward(0.5, {0.0, 0.0});
-  twin.reward(0.5, {0.0, 0.0});
-  EXPECT_EQ(cs_.to_bytes(), twin.to_bytes());
-  EXPECT_EQ(cs_.stats().rewards, 31u);
-}
-
-TEST_F(ControlSystemBadCall, RewardBeyondTheLimit) {
-  cs_.choose_action({0.4, 0.4});
-  const double over = std::nextafter(fido::kMaxRewardMagnitude, kInf);
-  expect_rejected([&] { cs_.reward(over, {0.0, 0.0}); }, "reward just above the limit");
-  expect_rejected([&] { cs_.reward(-over, {0.0, 0.0}); }, "reward just below -limit");
-  expect_rejected([&] { cs_.reward(1e300, {0.0, 0.0}); }, "reward 1e300");
-  EXPECT_NO_THROW(cs_.reward(-fido::kMaxRewardMagnitude, {0.0, 0.0}));
-}
-
-// Rewards at the limit are legal, and must not overflow the model into NaN or infinity (which
-// would also make to_bytes() write a model that from_bytes() refuses).
-TEST(ControlSystemRewardLimit, RewardsAtTheLimitKeepTheModelFiniteAndLoadable) {
-  fido::ControlSystem l(small_config());
-  for (int i = 0; i < 40; ++i) {
-    l.choose_action({0.1 * (i % 7), 0.2});
-    l.reward(i % 2 == 0 ? fido::kMaxRewardMagnitude : -fido::kMaxRewardMagnitude, {0.2, 0.1});
-  }
-  EXPECT_TRUE(std::isfinite(l.stats().uncertainty)) << l.stats().uncertainty;
-  EXPECT_NO_THROW(fido::ControlSystem::from_bytes(l.to_bytes()));
-}
-
-TEST_F(ControlSystemBadCall, RewardWithoutPendingAction) {
-  // After the fixture's last reward nothing is pending.
-  expect_rejected(
-      [&] {
-        cs_.reward(0.5, {0.0, 0.0});
-      },
-      "reward() after the pending one was consumed");
-  cs_.choose_action({0.0, 0.0});
-  cs_.reward(0.5, {0.0, 0.0});
-  expect_rejected([&] { cs_.reward(0.5, {0.0, 0.0}); }, "second reward()");
-}
-
-TEST(ControlSystemBadCallFresh, RewardBeforeAnyChooseAction) {
-  fido::ControlSystem cs(small_config());
-  const auto before = cs.to_bytes();
-  EXPECT_THROW(cs.reward(0.5, {0.0, 0.0}), std::invalid_argument);
-  EXPECT_EQ(cs.to_bytes(), before);
-  EXPECT_EQ(cs.stats().rewards, 0u);
-  // A fresh learner rejects bad states too, without changing.
-  EXPECT_THROW(cs.choose_action({kNaN, 0.0}), std::invalid_argument);
-  EXPECT_THROW(cs.choose_action({0.0}), std::invalid_argument);
-  EXPECT_EQ(cs.to_bytes(), before);
-}
 
 // ------------------------------------------------------------------------------------------------
 // Config validation
@@ -508,28 +300,20 @@ TEST(ControlSystemStats, FreshLearner) {
   EXPECT_EQ(s.uncertainty, cs.uncertainty());
 }
 
-TEST(ControlSystemStats, CountsRewardsAndFillsReplayToCapacity) {
-  fido::ControlSystemConfig c = small_config();
-  c.replay_capacity = 16;
+TEST(ControlSystemStats, TemperatureStaysInItsBoundsAndMatchesTheAccessors) {
+  const fido::ControlSystemConfig c = small_config();
   fido::ControlSystem cs(c);
   fido::Rng world(9);
   for (std::size_t i = 1; i <= 60; ++i) {
     cs.choose_action(random_state(world, 2));
     cs.reward(world.uniform(-1, 1), random_state(world, 2));
     const fido::LearnerStats s = cs.stats();
-    ASSERT_EQ(s.rewards, i);
-    ASSERT_EQ(s.replay_size, std::min<std::size_t>(i, 16));
     ASSERT_GT(s.wires, 0u);
-    ASSERT_GT(s.hidden_neurons, 0u);
     ASSERT_GE(s.temperature, c.temperature_floor);
     ASSERT_LE(s.temperature, c.temperature_ceiling);
-    ASSERT_TRUE(std::isfinite(s.uncertainty) && s.uncertainty >= 0.0) << s.uncertainty;
     ASSERT_EQ(s.temperature, cs.temperature());
     ASSERT_EQ(s.uncertainty, cs.uncertainty());
   }
-  // A rejected reward() is not counted.
-  EXPECT_THROW(cs.reward(0.0, {0.0, 0.0}), std::invalid_argument);
-  EXPECT_EQ(cs.stats().rewards, 60u);
 }
 
 TEST(ControlSystemStats, ArchitectureStaysWithinItsBounds) {
@@ -574,78 +358,9 @@ TEST(ControlSystemStats, NoReplayMemoryWhenReplayAndSearchAreOff) {
 }
 
 // ------------------------------------------------------------------------------------------------
-// Huge rewards
+// reset()
 
-#if defined(FIDO_TEST_CAN_FORK)
-
-// The contract takes any finite reward. Rewards of 1e200 overflow a squared TD error; the learner
-// must neither hang nor end up with NaN inside it (which would also make to_bytes() write a model
-// that from_bytes() refuses). Rejecting such a reward with std::invalid_argument is acceptable.
-TEST(ControlSystemHugeRewards, NeitherHangNorPoisonTheLearner) {
-  for (bool replay : {true, false}) {
-    for (bool alternate : {false, true}) {
-      const std::string problem = run_isolated(
-          [replay, alternate]() -> std::string {
-            fido::ControlSystemConfig c = make_config(2, {-1.0, 0.0}, {1.0, 5.0}, 5);
-            c.experience_replay = replay;
-            fido::ControlSystem cs(c);
-            for (int i = 0; i < 12; ++i) {
-              cs.choose_action({0.1, 0.2});
-              try {
-                cs.reward(alternate && i % 2 == 1 ? -1e200 : 1e200, {0.2, 0.1});
-              } catch (const std::invalid_argument&) {
-                cs.reward(0.0, {0.2, 0.1});  // rejected, still pending: reward it normally
-              }
-            }
-            const fido::LearnerStats s = cs.stats();
-            if (!std::isfinite(s.uncertainty))
-              return "uncertainty = " + std::to_string(s.uncertainty);
-            if (!(std::isfinite(s.temperature) && s.temperature > 0)) {
-              return "temperature = " + std::to_string(s.temperature);
-            }
-            for (int i = 0; i < 20; ++i) {
-              const std::vector<double> a = cs.choose_action({0.1 * i, 0.2});
-              if (!(a[0] >= -1.0 && a[0] <= 1.0 && a[1] >= 0.0 && a[1] <= 5.0)) {
-                return "action " + std::to_string(a[0]) + ", " + std::to_string(a[1]);
-              }
-              cs.reward(0.5, {0.0, 0.0});
-            }
-            try {
-              fido::ControlSystem::from_bytes(cs.to_bytes());
-            } catch (const std::exception& e) {
-              return std::string("its own model does not load: ") + e.what();
-            }
-            return "";
-          },
-          20);
-      EXPECT_EQ(problem, "") << (replay ? "with" : "without") << " experience replay, rewards "
-                             << (alternate ? "+-1e200" : "+1e200");
-    }
-  }
-}
-#endif
-
-// ------------------------------------------------------------------------------------------------
-// reset(), copy, move
-
-TEST(ControlSystemReset, BehavesAsNewlyConstructed) {
-  fido::ControlSystemConfig c = make_config(2, {-2.0, 0.0}, {2.0, 5.0}, 13);
-  c.architecture_interval = 50;
-  fido::ControlSystem trained(c);
-  drive(trained, 2, 77, 120);         // past two architecture-search steps
-  trained.choose_action({0.1, 0.1});  // leave an action pending: reset() forgets it too
-  trained.reset();
-  fido::ControlSystem fresh(c);
-  EXPECT_EQ(trained.stats().rewards, 0u);
-  EXPECT_EQ(trained.stats().replay_size, 0u);
-  EXPECT_EQ(trained.stats().wires, fresh.stats().wires);
-  EXPECT_EQ(trained.stats().hidden_neurons, fresh.stats().hidden_neurons);
-  EXPECT_THROW(trained.reward(0.0, {0.0, 0.0}), std::invalid_argument);
-  EXPECT_EQ(trained.to_bytes(), fresh.to_bytes());
-  expect_same_trace(drive(trained, 2, 5, 80), drive(fresh, 2, 5, 80));
-}
-
-TEST(ControlSystemReset, KeepsTheConfig) {
+TEST(ControlSystemReset, KeepsTheConfigAndTheInitialWires) {
   fido::ControlSystemConfig c = make_config(2, {-2.0}, {3.0}, 99);
   c.replay_capacity = 32;
   c.wires = 5;
@@ -656,75 +371,6 @@ TEST(ControlSystemReset, KeepsTheConfig) {
   EXPECT_EQ(cs.config().replay_capacity, 32u);
   EXPECT_EQ(cs.config().action_max, std::vector<double>{3.0});
   EXPECT_EQ(cs.stats().wires, 5u);
-}
-
-TEST(ControlSystemCopy, CloneContinuesIdentically) {
-  fido::ControlSystem original(small_config(3));
-  drive(original, 2, 8, 70);
-  fido::ControlSystem clone(original);
-  EXPECT_EQ(clone.to_bytes(), original.to_bytes());
-  expect_same_trace(drive(original, 2, 9, 60), drive(clone, 2, 9, 60));
-}
-
-TEST(ControlSystemCopy, CloneIsIndependent) {
-  fido::ControlSystem original(small_config(3));
-  fido::ControlSystem twin(small_config(3));  // never copied: what `original` must stay equal to
-  drive(original, 2, 8, 40);
-  drive(twin, 2, 8, 40);
-  {
-    fido::ControlSystem clone(original);
-    drive(clone, 2, 12345, 60);  // a different world
-    clone.reset();
-  }
-  EXPECT_EQ(original.to_bytes(), twin.to_bytes());
-  expect_same_trace(drive(original, 2, 9, 30), drive(twin, 2, 9, 30));
-}
-
-TEST(ControlSystemCopy, CopyAssignmentClones) {
-  fido::ControlSystem source(small_config(3));
-  drive(source, 2, 8, 40);
-  fido::ControlSystem target(make_config(1, {0.0, 0.0}, {1.0, 1.0}, 50));
-  drive(target, 1, 2, 10);
-  target = source;
-  EXPECT_EQ(target.config().state_dims, 2u);
-  EXPECT_EQ(target.to_bytes(), source.to_bytes());
-  expect_same_trace(drive(source, 2, 9, 30), drive(target, 2, 9, 30));
-  fido::ControlSystem& alias = target;
-  target = alias;  // self-assignment keeps the learner
-  EXPECT_EQ(target.to_bytes(), source.to_bytes());
-}
-
-TEST(ControlSystemCopy, CopyKeepsAPendingAction) {
-  fido::ControlSystem original(small_config(3));
-  drive(original, 2, 8, 20);
-  original.choose_action({0.2, 0.2});
-  fido::ControlSystem clone(original);
-  original.reward(0.7, {0.3, 0.3});
-  clone.reward(0.7, {0.3, 0.3});
-  EXPECT_EQ(clone.to_bytes(), original.to_bytes());
-}
-
-TEST(ControlSystemMove, MovedLearnerContinues) {
-  fido::ControlSystem original(small_config(3));
-  fido::ControlSystem twin(small_config(3));
-  drive(original, 2, 8, 30);
-  drive(twin, 2, 8, 30);
-  fido::ControlSystem moved(std::move(original));
-  EXPECT_EQ(moved.to_bytes(), twin.to_bytes());
-  expect_same_trace(drive(moved, 2, 9, 30), drive(twin, 2, 9, 30));
-
-  fido::ControlSystem assigned(make_config(1, {0.0}, {1.0}));
-  assigned = std::move(moved);
-  EXPECT_EQ(assigned.config().state_dims, 2u);
-  EXPECT_EQ(assigned.to_bytes(), twin.to_bytes());
-  expect_same_trace(drive(assigned, 2, 10, 20), drive(twin, 2, 10, 20));
-}
-
-TEST(ControlSystemDeterminism, SameSeedSameRunDifferentSeedDifferentRun) {
-  fido::ControlSystem a(small_config(42)), b(small_config(42)), c(small_config(43));
-  const Trace ta = drive(a, 2, 1, 60), tb = drive(b, 2, 1, 60), tc = drive(c, 2, 1, 60);
-  expect_same_trace(ta, tb);
-  EXPECT_NE(ta.chosen, tc.chosen);
 }
 
 }  // namespace

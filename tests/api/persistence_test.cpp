@@ -23,12 +23,21 @@
 #include "fido/learner.h"
 #include "fido/rng.h"
 
-#include "api/run_isolated.h"
+#include "support/drive.h"
+#include "support/learners.h"
+#include "support/run_isolated.h"
+#include "support/temp_dir.h"
 
 namespace {
 #if defined(FIDO_TEST_CAN_FORK)
 using fido::testing::run_isolated;
 #endif
+using fido::testing::drive;
+using fido::testing::expect_same_trace;
+using fido::testing::kStateDims;
+using fido::testing::LearnerTraits;
+using fido::testing::TempDir;
+using fido::testing::Trace;
 
 namespace fs = std::filesystem;
 using Bytes = std::vector<std::uint8_t>;
@@ -95,82 +104,6 @@ Bytes read_file(const fs::path& file) {
   return Bytes(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
-// A fresh, empty folder under the system's temp dir, removed with everything in it at the end.
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string base = std::string("fido_api_test_") + info->test_suite_name() + "_" + info->name();
-    std::replace(base.begin(), base.end(), '/', '_');
-    const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
-    for (int i = 0;; ++i) {
-      path_ = fs::temp_directory_path() /
-              (base + "_" + std::to_string(stamp) + "_" + std::to_string(i));
-      if (fs::create_directory(path_)) break;  // false when it exists: someone else's, try the next
-    }
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-
-  const fs::path& path() const { return path_; }
-  fs::path operator/(const char* name) const { return path_ / name; }
-  // The names in the folder, sorted.
-  std::vector<std::string> entries() const {
-    std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(path_))
-      names.push_back(e.path().filename().string());
-    std::sort(names.begin(), names.end());
-    return names;
-  }
-
- private:
-  fs::path path_;
-};
-
-std::vector<double> random_state(fido::Rng& rng, std::size_t dims) {
-  std::vector<double> s(dims);
-  for (double& v : s) v = rng.uniform(-1.0, 1.0);
-  return s;
-}
-
-std::vector<std::uint64_t> bits(const std::vector<double>& values) {
-  std::vector<std::uint64_t> out;
-  for (double v : values) out.push_back(std::bit_cast<std::uint64_t>(v));
-  return out;
-}
-
-constexpr std::size_t kStateDims = 2;
-
-struct Trace {
-  std::vector<std::vector<std::uint64_t>> chosen, best;
-};
-
-Trace drive(fido::Learner& learner, std::uint64_t input_seed, int steps) {
-  fido::Rng world(input_seed);
-  Trace t;
-  std::vector<double> state = random_state(world, kStateDims);
-  for (int i = 0; i < steps; ++i) {
-    t.chosen.push_back(bits(learner.choose_action(state)));
-    t.best.push_back(bits(learner.best_action(state)));
-    const double r = world.uniform(-1.0, 1.0);
-    state = random_state(world, kStateDims);
-    learner.reward(r, state);
-  }
-  return t;
-}
-
-void expect_same_trace(const Trace& a, const Trace& b) {
-  ASSERT_EQ(a.chosen.size(), b.chosen.size());
-  for (std::size_t i = 0; i < a.chosen.size(); ++i) {
-    ASSERT_EQ(a.chosen[i], b.chosen[i]) << "choose_action differs at step " << i;
-    ASSERT_EQ(a.best[i], b.best[i]) << "best_action differs at step " << i;
-  }
-}
-
 void expect_same_stats(const fido::LearnerStats& a, const fido::LearnerStats& b) {
   EXPECT_EQ(std::bit_cast<std::uint64_t>(a.uncertainty),
             std::bit_cast<std::uint64_t>(b.uncertainty));
@@ -213,90 +146,53 @@ bool names_a_problem(const std::string& message) {
   return false;
 }
 
-#if defined(FIDO_TEST_CAN_FORK)
-
-#endif
-
 // ------------------------------------------------------------------------------------------------
 // The two learners, for the typed tests
 
-fido::ControlSystemConfig cs_config(std::uint64_t seed) {
-  fido::ControlSystemConfig c;
-  c.state_dims = kStateDims;
-  c.action_min = {-1.0, 0.0};
-  c.action_max = {1.0, 5.0};
-  c.seed = seed;
-  c.replay_capacity = 100;       // smaller than the training run, so the ring buffer has wrapped
-  c.architecture_interval = 50;  // two architecture-search steps in the 120 training rewards
-  return c;
-}
-
-fido::DiscreteQLearnerConfig dq_config(std::uint64_t seed) {
-  fido::DiscreteQLearnerConfig c;
-  c.state_dims = kStateDims;
-  const std::vector<double> lo = {-1.0, 0.0}, hi = {1.0, 5.0};
-  c.actions = fido::action_grid(lo, hi, 3);
-  c.seed = seed;
-  c.replay_capacity = 100;
-  return c;
-}
-
+// What the persistence tests need on top of support/learners.h: a config whose learner, after
+// 120 rewards, has wrapped its replay ring (and, for the ControlSystem, taken two architecture
+// steps), and the other learner, whose model each must refuse.
 template <class L>
 struct Kind;
 
 template <>
 struct Kind<fido::ControlSystem> {
   using Other = fido::DiscreteQLearner;
-  static constexpr const char* kName = "ControlSystem";
-  static constexpr const char* kOtherName = "DiscreteQLearner";
-  static fido::ControlSystem make(std::uint64_t seed = 5) {
-    return fido::ControlSystem(cs_config(seed));
-  }
-  // The greedy action is inside the loaded learner's own box.
-  static bool action_is_valid(const fido::ControlSystem& l, const std::vector<double>& a) {
-    const auto& c = l.config();
-    if (a.size() != c.action_min.size()) return false;
-    for (std::size_t d = 0; d < a.size(); ++d) {
-      if (!(a[d] >= c.action_min[d] && a[d] <= c.action_max[d])) return false;
-    }
-    return true;
+  static fido::ControlSystemConfig config(std::uint64_t seed) {
+    fido::ControlSystemConfig c = LearnerTraits<fido::ControlSystem>::config(seed);
+    c.replay_capacity = 100;       // smaller than the training run, so the ring buffer has wrapped
+    c.architecture_interval = 50;  // two architecture-search steps in the 120 training rewards
+    return c;
   }
 };
 
 template <>
 struct Kind<fido::DiscreteQLearner> {
   using Other = fido::ControlSystem;
-  static constexpr const char* kName = "DiscreteQLearner";
-  static constexpr const char* kOtherName = "ControlSystem";
-  static fido::DiscreteQLearner make(std::uint64_t seed = 5) {
-    return fido::DiscreteQLearner(dq_config(seed));
-  }
-  static bool action_is_valid(const fido::DiscreteQLearner& l, const std::vector<double>& a) {
-    const auto& set = l.config().actions;
-    return std::find(set.begin(), set.end(), a) != set.end();
+  static fido::DiscreteQLearnerConfig config(std::uint64_t seed) {
+    fido::DiscreteQLearnerConfig c = LearnerTraits<fido::DiscreteQLearner>::config(seed);
+    c.replay_capacity = 100;
+    return c;
   }
 };
+
+template <class L>
+L make(std::uint64_t seed = 5) {
+  return L(Kind<L>::config(seed));
+}
 
 // 120 rewards: past two architecture-search steps and a wrapped replay ring.
 template <class L>
 L trained(std::uint64_t seed = 5) {
-  L learner = Kind<L>::make(seed);
-  drive(learner, 1000 + seed, 120);
+  L learner = make<L>(seed);
+  drive(learner, kStateDims, 1000 + seed, 120);
   return learner;
 }
 
 template <class L>
 class Persistence : public ::testing::Test {};
 
-struct KindNames {
-  template <class L>
-  static std::string GetName(int) {
-    return Kind<L>::kName;
-  }
-};
-
-using Learners = ::testing::Types<fido::ControlSystem, fido::DiscreteQLearner>;
-TYPED_TEST_SUITE(Persistence, Learners, KindNames);
+TYPED_TEST_SUITE(Persistence, fido::testing::AllLearners, fido::testing::LearnerNames);
 
 // ------------------------------------------------------------------------------------------------
 // Round trips
@@ -306,7 +202,7 @@ TYPED_TEST(Persistence, TrainingReallyHappenedBeforeSaving) {
   const TypeParam l = trained<TypeParam>();
   EXPECT_EQ(l.stats().rewards, 120u);
   EXPECT_EQ(l.stats().replay_size, 100u);
-  EXPECT_NE(l.to_bytes(), Kind<TypeParam>::make().to_bytes());
+  EXPECT_NE(l.to_bytes(), make<TypeParam>().to_bytes());
 }
 
 TYPED_TEST(Persistence, BytesRoundTripContinuesBitIdentically) {
@@ -315,7 +211,7 @@ TYPED_TEST(Persistence, BytesRoundTripContinuesBitIdentically) {
   TypeParam loaded = TypeParam::from_bytes(bytes);
   EXPECT_EQ(loaded.to_bytes(), bytes);
   expect_same_stats(loaded.stats(), original.stats());
-  expect_same_trace(drive(original, 77, 100), drive(loaded, 77, 100));
+  expect_same_trace(drive(original, kStateDims, 77, 100), drive(loaded, kStateDims, 77, 100));
   EXPECT_EQ(loaded.to_bytes(), original.to_bytes());
 }
 
@@ -327,7 +223,7 @@ TYPED_TEST(Persistence, FileRoundTripContinuesBitIdentically) {
   EXPECT_EQ(read_file(file), original.to_bytes()) << "the file holds exactly to_bytes()";
   TypeParam loaded = TypeParam::load(file);
   expect_same_stats(loaded.stats(), original.stats());
-  expect_same_trace(drive(original, 78, 100), drive(loaded, 78, 100));
+  expect_same_trace(drive(original, kStateDims, 78, 100), drive(loaded, kStateDims, 78, 100));
 }
 
 TYPED_TEST(Persistence, RoundTripWithAnActionPending) {
@@ -345,9 +241,9 @@ TYPED_TEST(Persistence, RoundTripWithAnActionPending) {
   EXPECT_EQ(from_file.to_bytes(), original.to_bytes());
   EXPECT_EQ(from_bytes.to_bytes(), original.to_bytes());
   EXPECT_EQ(from_file.stats().rewards, 121u);
-  const Trace expected = drive(original, 79, 100);
-  expect_same_trace(drive(from_file, 79, 100), expected);
-  expect_same_trace(drive(from_bytes, 79, 100), expected);
+  const Trace expected = drive(original, kStateDims, 79, 100);
+  expect_same_trace(drive(from_file, kStateDims, 79, 100), expected);
+  expect_same_trace(drive(from_bytes, kStateDims, 79, 100), expected);
   EXPECT_FALSE(chosen.empty());
 }
 
@@ -358,11 +254,11 @@ TYPED_TEST(Persistence, RoundTripWithNoActionPendingStillRejectsReward) {
 }
 
 TYPED_TEST(Persistence, FreshLearnerRoundTrips) {
-  TypeParam original = Kind<TypeParam>::make(9);
+  TypeParam original = make<TypeParam>(9);
   TypeParam loaded = TypeParam::from_bytes(original.to_bytes());
   EXPECT_EQ(loaded.to_bytes(), original.to_bytes());
   EXPECT_THROW(loaded.reward(0.5, {0.0, 0.0}), std::invalid_argument);
-  expect_same_trace(drive(original, 80, 60), drive(loaded, 80, 60));
+  expect_same_trace(drive(original, kStateDims, 80, 60), drive(loaded, kStateDims, 80, 60));
 }
 
 TYPED_TEST(Persistence, LoadedLearnerResetsLikeTheOriginal) {
@@ -371,7 +267,7 @@ TYPED_TEST(Persistence, LoadedLearnerResetsLikeTheOriginal) {
   original.reset();
   loaded.reset();
   EXPECT_EQ(loaded.to_bytes(), original.to_bytes());
-  EXPECT_EQ(loaded.to_bytes(), Kind<TypeParam>::make().to_bytes());
+  EXPECT_EQ(loaded.to_bytes(), make<TypeParam>().to_bytes());
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -489,7 +385,7 @@ TYPED_TEST(Persistence, PayloadEditsWithAValidChecksumNeverCrash) {
       const TypeParam l = TypeParam::from_bytes(bytes);
       ++loaded;
       const std::vector<double> a = l.best_action(probe);
-      ASSERT_TRUE(Kind<TypeParam>::action_is_valid(l, a)) << "byte " << i << ": bad greedy action";
+      ASSERT_TRUE(LearnerTraits<TypeParam>::valid_action(l, a)) << "byte " << i << ": bad greedy action";
     } catch (const fido::ModelError& e) {
       ++rejected;
       ASSERT_EQ(std::string(e.what()).rfind("<memory>", 0), 0u) << e.what();
@@ -571,7 +467,7 @@ TYPED_TEST(Persistence, TheOtherLearnersModelIsRejected) {
   const Bytes foreign = trained<Other>().to_bytes();
   const std::string m = model_error_of([&] { TypeParam::from_bytes(foreign); }, "other kind");
   EXPECT_TRUE(m.starts_with("<memory>")) << m;
-  EXPECT_TRUE(contains(m, Kind<TypeParam>::kOtherName))
+  EXPECT_TRUE(contains(m, LearnerTraits<Other>::kName))
       << "the message says what the data holds: " << m;
 
   TempDir dir;
@@ -579,7 +475,7 @@ TYPED_TEST(Persistence, TheOtherLearnersModelIsRejected) {
   trained<Other>().save(file);
   const std::string f = model_error_of([&] { TypeParam::load(file); }, "other kind file");
   EXPECT_TRUE(f.starts_with(file.string())) << f;
-  EXPECT_TRUE(contains(f, Kind<TypeParam>::kOtherName)) << f;
+  EXPECT_TRUE(contains(f, LearnerTraits<Other>::kName)) << f;
 }
 
 TYPED_TEST(Persistence, NotAModelIsRejected) {
@@ -648,7 +544,7 @@ TYPED_TEST(Persistence, SaveReplacesAnExistingModel) {
 TYPED_TEST(Persistence, SaveIntoAMissingDirectoryThrows) {
   TempDir dir;
   const fs::path file = dir / "no_such_folder" / "model.fido";
-  const TypeParam l = Kind<TypeParam>::make();
+  const TypeParam l = make<TypeParam>();
   try {
     l.save(file);
     ADD_FAILURE() << "saved into a folder that does not exist";
@@ -666,7 +562,7 @@ TYPED_TEST(Persistence, SaveOntoADirectoryThrowsAndKeepsIt) {
   TempDir dir;
   const fs::path target = dir / "taken";
   fs::create_directory(target);
-  const TypeParam l = Kind<TypeParam>::make();
+  const TypeParam l = make<TypeParam>();
   const std::string m = model_error_of([&] { l.save(target); }, "save onto a directory");
   EXPECT_TRUE(contains(m, "taken")) << m;
   EXPECT_TRUE(fs::is_directory(target));

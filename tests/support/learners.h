@@ -1,0 +1,76 @@
+// The learners that the typed suites (the Learner contract, persistence) run over, and what each
+// suite needs to know about each: a small config, and what a valid action is.
+//
+// Adding a learner L: a LearnerTraits<L> specialization below, and L in AllLearners.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "fido/control_system.h"
+#include "fido/discrete_q_learner.h"
+
+namespace fido::testing {
+
+template <class L>
+struct LearnerTraits;
+
+// Every learner's small config has 2 state dimensions and 2 action dimensions (or discrete actions
+// of 2 dimensions) and the given seed; the suites change its common fields (seed, replay_capacity,
+// experience_replay) by name.
+inline constexpr std::size_t kStateDims = 2;
+
+template <>
+struct LearnerTraits<ControlSystem> {
+  static constexpr const char* kName = "ControlSystem";
+  static ControlSystemConfig config(std::uint64_t seed) {
+    ControlSystemConfig c;
+    c.state_dims = kStateDims;
+    c.action_min = {-1.0, 0.0};
+    c.action_max = {1.0, 5.0};
+    c.seed = seed;
+    return c;
+  }
+  // Inside the learner's own box.
+  static bool valid_action(const ControlSystem& l, const std::vector<double>& a) {
+    const ControlSystemConfig& c = l.config();
+    if (a.size() != c.action_min.size()) return false;
+    for (std::size_t d = 0; d < a.size(); ++d) {
+      if (!(a[d] >= c.action_min[d] && a[d] <= c.action_max[d])) return false;
+    }
+    return true;
+  }
+};
+
+template <>
+struct LearnerTraits<DiscreteQLearner> {
+  static constexpr const char* kName = "DiscreteQLearner";
+  static DiscreteQLearnerConfig config(std::uint64_t seed) {
+    DiscreteQLearnerConfig c;
+    c.state_dims = kStateDims;
+    c.actions = action_grid(std::vector<double>{-1.0, 0.0}, std::vector<double>{1.0, 5.0}, 3);
+    c.seed = seed;
+    return c;
+  }
+  // One of the learner's own actions.
+  static bool valid_action(const DiscreteQLearner& l, const std::vector<double>& a) {
+    const auto& set = l.config().actions;
+    return std::find(set.begin(), set.end(), a) != set.end();
+  }
+};
+
+using AllLearners = ::testing::Types<ControlSystem, DiscreteQLearner>;
+
+// Names the typed tests after the learner: Persistence/ControlSystem.RoundTrip...
+struct LearnerNames {
+  template <class L>
+  static std::string GetName(int) {
+    return LearnerTraits<L>::kName;
+  }
+};
+
+}  // namespace fido::testing
