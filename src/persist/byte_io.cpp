@@ -101,6 +101,14 @@ Matrix ByteReader::matrix(std::string_view what) {
     fail(std::string(what) + " claims " + std::to_string(rows) + " x " + std::to_string(cols) +
          " entries, more than the remaining bytes can hold");
   }
+  // Found by fuzzing: Eigen walks an empty matrix's other dimension (allFinite() over 0 x 2^60
+  // never returned). No dimension of a model exceeds 2^20 (the largest replay capacity), so an
+  // empty matrix may not either, and reading one stays quick.
+  constexpr std::size_t kMaxEmptyDim = std::size_t{1} << 20;
+  if ((rows == 0 && cols > kMaxEmptyDim) || (cols == 0 && rows > kMaxEmptyDim)) {
+    fail(std::string(what) + " claims " + std::to_string(rows) + " x " + std::to_string(cols) +
+         " entries, an empty matrix wider than any model has");
+  }
   Matrix m(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
   for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = static_cast<Scalar>(f64(what));
   if (!m.allFinite()) fail(std::string(what) + " holds a value that is not finite");

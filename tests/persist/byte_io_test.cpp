@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -246,6 +248,8 @@ TEST(ByteReader, MatrixWithAbsurdDimsThrowsBeforeAllocating) {
       {3, 3},      // 72 bytes, 64 present
       {kHuge, 0},  // no entries, but a dimension no matrix can have
       {0, kHuge},
+      {0, (1u << 20) + 1},  // no entries, but wider than any model (the regression below)
+      {(1u << 20) + 1, 0},
   };
   for (const auto& c : cases) {
     const auto bytes = matrix_header(c[0], c[1], 64);
@@ -255,6 +259,23 @@ TEST(ByteReader, MatrixWithAbsurdDimsThrowsBeforeAllocating) {
   // The same header that fits is read.
   const auto fits = matrix_header(2, 4, 64);
   EXPECT_EQ(ByteReader(fits, "ok.fido").matrix("weights").size(), 8);
+}
+
+// Regression, found by fuzzing (fuzz/regressions/*_model/timeout-*): a model whose weights matrix
+// claimed 0 x 2^60 entries hung its reader, because Eigen's allFinite() walks every column of an
+// empty matrix. It must be refused at once.
+TEST(ByteReader, AnEmptyMatrixWithAHugeDimensionIsRejectedAtOnce) {
+  for (const auto& dims : {std::array<std::uint64_t, 2>{0, std::uint64_t{1} << 60},
+                           std::array<std::uint64_t, 2>{std::uint64_t{1} << 60, 0}}) {
+    const auto bytes = matrix_header(dims[0], dims[1], 64);
+    const auto start = std::chrono::steady_clock::now();
+    expect_model_error([&] { ByteReader(bytes, "lie.fido").matrix("weights"); }, "lie.fido",
+                       std::to_string(dims[0]) + " x " + std::to_string(dims[1]));
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(1));
+  }
+  // Empty matrices up to 2^20 wide are read.
+  EXPECT_EQ(ByteReader(matrix_header(0, 1u << 20, 0), "ok.fido").matrix("weights").cols(), 1 << 20);
+  EXPECT_EQ(ByteReader(matrix_header(8, 0, 0), "ok.fido").matrix("weights").rows(), 8);
 }
 
 TEST(ByteReader, VectorAndMatrixRejectNonFiniteEntries) {

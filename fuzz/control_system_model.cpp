@@ -1,0 +1,4 @@
+// ControlSystem::from_bytes on any bytes (model_target.h says what must hold).
+#include "model_target.h"
+
+FIDO_FUZZ_TARGET(control_system_model) { return fido::fuzz::fuzz_model<fido::ControlSystem>(data, size); }

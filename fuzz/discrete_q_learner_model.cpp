@@ -1,0 +1,4 @@
+// DiscreteQLearner::from_bytes on any bytes (model_target.h says what must hold).
+#include "model_target.h"
+
+FIDO_FUZZ_TARGET(discrete_q_learner_model) { return fido::fuzz::fuzz_model<fido::DiscreteQLearner>(data, size); }
