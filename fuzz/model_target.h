@@ -5,9 +5,9 @@
 //     "<memory>: "; nothing else (no crash, no other exception, no hang, no sanitizer report);
 //   - a learner that loads is usable: best_action() and choose_action() give valid actions (inside
 //     the box, or one of the discrete actions), and reward() takes the choice;
-//   - what it saves loads again and saves the same bytes, and a model of today's format version
-//     saves exactly the bytes it was read from, but for the writer's name (nothing is dropped or
-//     normalised on the way).
+//   - what it saves loads again and saves the same bytes, and (in a double build) a model of
+//     today's format version saves exactly the bytes it was read from, but for the writer's name:
+//     nothing is dropped or normalised on the way.
 // A random change almost never passes the CRC-32, so each input is also tried with its payload
 // size and checksum made right: the fuzzer's mutations then reach the payload's reader.
 #pragma once
@@ -18,11 +18,13 @@
 #include <optional>
 #include <span>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "fido/control_system.h"
 #include "fido/discrete_q_learner.h"
 #include "fido/errors.h"
+#include "fido/scalar.h"
 #include "fuzz_target.h"
 #include "persist/model_format.h"
 
@@ -77,10 +79,11 @@ void load_and_use(std::span<const std::uint8_t> bytes) {
     return;
   }
   const std::vector<std::uint8_t> saved = l->to_bytes();
-  if (header_version(bytes) == persist::kFormatVersion) {
+  // (A float build rounds the values it reads, so it writes other bytes than it read.)
+  if (header_version(bytes) == persist::kFormatVersion && std::is_same_v<Scalar, double>) {
     const auto before = state_bytes(bytes), after = state_bytes(saved);
     FIDO_FUZZ_CHECK(std::equal(before.begin(), before.end(), after.begin(), after.end()));
-  } else {  // an older version: today's bytes of the same learner must load back to themselves
+  } else {  // today's bytes of the same learner must load back to themselves
     FIDO_FUZZ_CHECK(L::from_bytes(saved).to_bytes() == saved);
   }
 
