@@ -2,6 +2,15 @@
 fido_test(serve_training_session_test training_session_test.cpp)
 target_link_libraries(serve_training_session_test PRIVATE fido::serve)
 
+# The HTTP request fuzz target (fuzz/http_request.cpp) over its seeds and past findings.
+fido_test(serve_http_request_fuzz_regression_test http_request_fuzz_regression_test.cpp
+          ${PROJECT_SOURCE_DIR}/fuzz/http_request.cpp)
+target_link_libraries(serve_http_request_fuzz_regression_test PRIVATE fido::serve Boost::headers
+                      nlohmann_json::nlohmann_json)
+target_include_directories(serve_http_request_fuzz_regression_test PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+target_compile_definitions(serve_http_request_fuzz_regression_test PRIVATE FIDO_FUZZ_REGRESSION
+                           "FIDO_FUZZ_DIR=\"${PROJECT_SOURCE_DIR}/fuzz\"")
+
 fido_test(serve_http_api_test http_api_test.cpp)
 target_link_libraries(serve_http_api_test PRIVATE fido::serve nlohmann_json::nlohmann_json
                       PkgConfig::HTTPLIB)
