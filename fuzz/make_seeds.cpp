@@ -82,6 +82,15 @@ int main(int argc, char** argv) {
   fs::create_directories(cs);
   fs::create_directories(dq);
 
+  fido::ControlSystemConfig tiny = small_cs(1, {0.0}, {1.0});
+  tiny.hidden_layers = {1};
+  tiny.min_hidden = 1;
+  tiny.max_hidden = 2;
+  tiny.wires = 1;
+  tiny.min_wires = 1;
+  tiny.max_wires = 2;
+  tiny.replay_capacity = 1;
+  write(cs, "1x1_tiny_pending", fido::ControlSystem(tiny), 1, 3, true);
   write(cs, "1x1_fresh", fido::ControlSystem(small_cs(1, {0.0}, {1.0})), 1, 0, false);
   write(cs, "1x1_trained_pending", fido::ControlSystem(small_cs(1, {0.0}, {1.0})), 1, 12, true);
   fido::ControlSystemConfig two = small_cs(2, {-1.0, 0.0}, {1.0, 5.0});
@@ -98,6 +107,10 @@ int main(int argc, char** argv) {
   plain.trainer = {fido::nn::TrainerKind::sgd, 0.1, 0.5};
   write(cs, "1x1_no_replay_sgd_sigmoid", fido::ControlSystem(plain), 1, 6, true);
 
+  fido::DiscreteQLearnerConfig tiny_dq = small_dq(1, {{0.0}, {1.0}});
+  tiny_dq.hidden_layers = {1};
+  tiny_dq.replay_capacity = 1;
+  write(dq, "1x2_tiny_pending", fido::DiscreteQLearner(tiny_dq), 1, 3, true);
   write(dq, "1x2_fresh", fido::DiscreteQLearner(small_dq(1, {{0.0}, {1.0}})), 1, 0, false);
   write(dq, "1x3_trained_pending", fido::DiscreteQLearner(small_dq(1, {{0.0}, {0.5}, {1.0}})), 1, 12, true);
   fido::DiscreteQLearnerConfig grid = small_dq(2, {{0.0, 0.0}, {0.0, 1.0}, {1.0, 0.0}, {1.0, 1.0}});

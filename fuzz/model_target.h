@@ -4,7 +4,9 @@
 //   - from_bytes() returns a learner or throws fido::ModelError whose message starts with
 //     "<memory>: "; nothing else (no crash, no other exception, no hang, no sanitizer report);
 //   - a learner that loads is usable: best_action() and choose_action() give valid actions (inside
-//     the box, or one of the discrete actions), and reward() takes the choice;
+//     the box, or one of the discrete actions). (reward() is left to tests/api/persistence_test,
+//     which uses learners loaded from every edit of a trained model's config in a child process:
+//     here one reward, with its replays and architecture steps, took two thirds of the time.)
 //   - what it saves loads again and saves the same bytes, and (in a double build) a model of
 //     today's format version saves exactly the bytes it was read from, but for the writer's name:
 //     nothing is dropped or normalised on the way.
@@ -91,8 +93,6 @@ void load_and_use(std::span<const std::uint8_t> bytes) {
   FIDO_FUZZ_CHECK(valid_action(*l, l->best_action(state)));
   FIDO_FUZZ_CHECK(valid_action(*l, l->best_action(far)));
   FIDO_FUZZ_CHECK(valid_action(*l, l->choose_action(state)));
-  l->reward(0.5, far);
-  FIDO_FUZZ_CHECK(valid_action(*l, l->best_action(state)));
 }
 
 template <class L>
