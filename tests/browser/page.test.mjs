@@ -2,6 +2,7 @@
 // running `fido serve` (tests/browser/run.sh starts one). Env:
 //   FIDO_URL        the server's base URL, e.g. http://127.0.0.1:8123 (required)
 //   FIDO_TOKEN      its access token (required)
+//   FIDO_MODEL      its --model file (the last test makes saving it fail)
 //   FIDO_ARTIFACTS  where screenshots go (default tests/browser/artifacts/)
 //   FIDO_CHROMIUM   the browser (default /usr/bin/chromium)
 // The server must run the simulator's drive task with --actions-per-reward 1.
@@ -276,4 +277,32 @@ test('a wrong or missing token gets 401 and the page says unauthorized', async (
 
 test('the page logged no errors and no failed requests', () => {
   assert.deepEqual(pageErrors, []);
+});
+
+// Last, because it makes saving fail (issue 14): a full disk or any other failed save shows on the
+// page, and the robot learns on.
+test('a failed save is shown on the page, and training goes on', async () => {
+  const model = process.env.FIDO_MODEL;
+  assert.ok(model, 'set FIDO_MODEL to the server\'s --model (tests/browser/run.sh does)');
+  assert.equal((await api('POST', '/api/mode', { mode: 'paused' })).code, 200);
+  // A folder where the model file was: the next save cannot be renamed over it.
+  fs.rmSync(model, { force: true });
+  fs.mkdirSync(path.join(model, 'in-the-way'), { recursive: true });
+  try {
+    await page.click('#mode-run');  // a mode change saves
+    const s = await statusWhere('a save error', (st) => typeof st.save_error === 'string');
+    assert.match(s.save_error, /drive\.fido/);
+    await page.waitForFunction(() => document.getElementById('model-info').textContent.includes('Last save failed'),
+      null, { timeout: 5000 });
+    const info = await page.textContent('#model-info');
+    assert.ok(info.includes(s.save_error), info);
+    assert.match(await page.getAttribute('#model-info', 'class'), /error-text/);
+    await page.click('#mode-train');
+    const before = (await status()).rewards;
+    await waitFor('a reward applied', async () => (await api('POST', '/api/reward', { reward: 1 })).code === 200);
+    assert.equal((await status()).rewards, before + 1);
+    await page.screenshot({ path: path.join(artifacts, 'save-failed-phone.png') });
+  } finally {
+    fs.rmSync(model, { recursive: true, force: true });
+  }
 });

@@ -55,7 +55,7 @@ done
 [ -n "$up" ] || exit 1
 
 status=0
-FIDO_URL="http://127.0.0.1:$port" FIDO_TOKEN="$token" \
+FIDO_URL="http://127.0.0.1:$port" FIDO_TOKEN="$token" FIDO_MODEL="$tmp/drive.fido" \
   FIDO_ARTIFACTS="${FIDO_ARTIFACTS:-$here/artifacts}" \
   node --test --test-reporter=spec "$here/page.test.mjs" || status=$?
 if [ "$status" -ne 0 ]; then
