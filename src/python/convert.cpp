@@ -40,18 +40,6 @@ bool item_to_double(PyObject* item, double& out) {
   return true;
 }
 
-// Calls visit(item, "name[i]") for each item of a sequence. Each item is an owned reference: the
-// items of a NumPy array, say, are new objects that live only as long as someone holds them.
-template <class Visit>
-void for_each_item(py::handle sequence, Visit&& visit, const std::string& name) {
-  const auto items = py::reinterpret_borrow<py::sequence>(sequence);
-  const std::size_t n = items.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const py::object item = items[i];
-    visit(item, name + "[" + std::to_string(i) + "]");
-  }
-}
-
 // A name <-> enumerator table for an enum exposed as strings.
 template <class E>
 struct EnumName {
@@ -199,35 +187,30 @@ void assign(std::vector<double>& out, py::handle value, const std::string& name)
   out.assign(values.span().begin(), values.span().end());
 }
 
-void assign(std::vector<std::size_t>& out, py::handle value, const std::string& name) {
+// A list of values of one kind; `expected` says what, for the TypeError.
+template <class T>
+void assign_sequence(std::vector<T>& out, py::handle value, const std::string& name,
+                     const char* expected) {
   if (is_text(value) || !PySequence_Check(value.ptr())) {
-    throw py::type_error(name + " must be a sequence of ints, not " + type_name(value));
+    throw py::type_error(name + " must be " + expected + ", not " + type_name(value));
   }
-  std::vector<std::size_t> result;
-  for_each_item(
-      value,
-      [&](const py::object& item, const std::string& item_name) {
-        assign(result.emplace_back(), item, item_name);
-      },
-      name);
+  const auto items = py::reinterpret_borrow<py::sequence>(value);
+  std::vector<T> result(items.size());
+  for (std::size_t i = 0; i < result.size(); ++i) {
+    // An owned reference: the items of a NumPy array, say, are new objects that live only as
+    // long as someone holds them.
+    const py::object item = items[i];
+    assign(result[i], item, name + "[" + std::to_string(i) + "]");
+  }
   out = std::move(result);
 }
 
+void assign(std::vector<std::size_t>& out, py::handle value, const std::string& name) {
+  assign_sequence(out, value, name, "a sequence of ints");
+}
+
 void assign(std::vector<std::vector<double>>& out, py::handle value, const std::string& name) {
-  if (is_text(value) || !PySequence_Check(value.ptr())) {
-    throw py::type_error(name +
-                         " must be a sequence of sequences of numbers (or a 2-D NumPy array), "
-                         "not " +
-                         type_name(value));
-  }
-  std::vector<std::vector<double>> result;
-  for_each_item(
-      value,
-      [&](const py::object& row, const std::string& row_name) {
-        assign(result.emplace_back(), row, row_name);
-      },
-      name);
-  out = std::move(result);
+  assign_sequence(out, value, name, "a sequence of sequences of numbers (or a 2-D NumPy array)");
 }
 
 void assign(nn::Activation& out, py::handle value, const std::string& name) {

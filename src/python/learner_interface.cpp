@@ -1,6 +1,7 @@
 // fido.Learner: the interface every learner shares (include/fido/learner.h), bound once.
 #include <fido/learner.h>
 
+#include <span>
 #include <vector>
 
 #include "python/bind_learner.h"
@@ -50,6 +51,18 @@ void bind_stats(py::module_& m) {
       });
 }
 
+// choose_action or best_action: `pick` on the learner, for the state converted from Python.
+template <class Pick>
+py::array_t<double> act(HeldLearner& self, py::handle state, Pick pick) {
+  const Doubles s(state, "state");
+  std::vector<double> action;
+  {
+    const LearnerLock lock(self);
+    action = pick(self.learner(), s.span());
+  }
+  return to_numpy(action);
+}
+
 }  // namespace
 
 void bind_learner_interface(py::module_& m) {
@@ -59,13 +72,8 @@ void bind_learner_interface(py::module_& m) {
   cls.def(
       "choose_action",
       [](HeldLearner& self, py::handle state) {
-        const Doubles s(state, "state");
-        std::vector<double> action;
-        {
-          const LearnerLock lock(self);
-          action = self.learner().choose_action(s.span());
-        }
-        return to_numpy(action);
+        return act(self, state,
+                   [](Learner& l, std::span<const double> s) { return l.choose_action(s); });
       },
       py::arg("state"),
       "Picks an exploring action for `state` and remembers it for the next reward(). The action "
@@ -73,13 +81,8 @@ void bind_learner_interface(py::module_& m) {
   cls.def(
       "best_action",
       [](HeldLearner& self, py::handle state) {
-        const Doubles s(state, "state");
-        std::vector<double> action;
-        {
-          const LearnerLock lock(self);
-          action = self.learner().best_action(s.span());
-        }
-        return to_numpy(action);
+        return act(self, state,
+                   [](Learner& l, std::span<const double> s) { return l.best_action(s); });
       },
       py::arg("state"), "The greedy action for `state`; changes nothing.");
   cls.def(

@@ -18,50 +18,55 @@ def long_switch_interval():
     sys.setswitchinterval(old)
 
 
-def test_reward_releases_the_gil(long_switch_interval):
-    # Heavy rewards (many replays, many wire steps), so that each call lasts milliseconds.
-    learner = train_flash(flash_learner(replay_min=400, replay_max=400, wire_steps=50, architecture_search=False),
-                          env_seed=1, rewards=5)
+def heavy_learner(rewards):
+    """Heavy rewards (many replays, many wire steps), so that each call lasts milliseconds."""
+    return train_flash(flash_learner(replay_min=400, replay_max=400, wire_steps=50,
+                                     architecture_search=False), env_seed=1, rewards=rewards)
+
+
+def runs_meanwhile(work):
+    """Whether this thread ran while another ran work(). With the long switch interval the worker
+    holds the GIL from entering.set() on, so this thread runs before work() ends only if a call in
+    it released the GIL."""
     entering = threading.Event()
     state = {"left": False}
 
-    def robot_loop():
+    def worker_body():
         entering.set()
+        work()
+        state["left"] = True
+
+    worker = threading.Thread(target=worker_body)
+    worker.start()
+    assert entering.wait(timeout=30)
+    ran = not state["left"]
+    worker.join(timeout=120)
+    return ran
+
+
+def test_reward_releases_the_gil(long_switch_interval):
+    learner = heavy_learner(5)
+
+    def robot_loop():
         for _ in range(10):
             learner.choose_action([0.5])
             learner.reward(0.5, [0.5])
-        state["left"] = True
 
-    worker = threading.Thread(target=robot_loop)
-    worker.start()
-    assert entering.wait(timeout=30)
-    # The worker held the GIL from entering.set() on; this thread runs now only because a
-    # reward() call released it.
-    ran_while_rewarding = not state["left"]
-    worker.join(timeout=60)
-    assert ran_while_rewarding
+    assert runs_meanwhile(robot_loop)
     assert learner.stats().rewards == 15
 
 
 def test_learn_and_adapt_architecture_release_the_gil(long_switch_interval):
-    learner = train_flash(flash_learner(replay_min=400, replay_max=400, wire_steps=50, architecture_search=False),
-                          env_seed=1, rewards=40)
-    for call in (lambda: learner.learn([0.2], [0.2], 1.0, [0.3]), learner.adapt_architecture):
-        entering = threading.Event()
-        state = {"left": False}
+    learner = heavy_learner(40)
+    assert runs_meanwhile(lambda: [learner.learn([0.2], [0.2], 1.0, [0.3]) for _ in range(10)])
+    assert runs_meanwhile(lambda: [learner.adapt_architecture() for _ in range(10)])
 
-        def work():
-            entering.set()
-            for _ in range(10):
-                call()
-            state["left"] = True
 
-        worker = threading.Thread(target=work)
-        worker.start()
-        assert entering.wait(timeout=30)
-        ran_meanwhile = not state["left"]
-        worker.join(timeout=120)
-        assert ran_meanwhile
+def test_a_call_that_holds_the_gil_is_detected(long_switch_interval):
+    """The check itself can fail: best_action() keeps the GIL, and so does pure Python."""
+    learner = heavy_learner(5)
+    assert not runs_meanwhile(lambda: [learner.best_action([0.5]) for _ in range(2000)])
+    assert not runs_meanwhile(lambda: sum(range(2_000_000)))
 
 
 def test_calls_from_many_threads_are_serialised():
