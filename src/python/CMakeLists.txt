@@ -23,13 +23,20 @@ if(FIDO_BUILD_TESTS)
   fido_python_require(pytest "python3-pytest (Debian) or pytest")
 endif()
 
-execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib'))"
-                OUTPUT_VARIABLE fido_platlib OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
-set(FIDO_PYTHON_INSTALL_DIR "${fido_platlib}" CACHE PATH
-    "Where `cmake --install --component python` puts the fido package (default: the site-packages of Python3_EXECUTABLE)")
+# Empty means the site-packages of Python3_EXECUTABLE (a venv's python installs into the venv), asked
+# again at every configure so that it follows a change of interpreter.
+set(FIDO_PYTHON_INSTALL_DIR "" CACHE PATH
+    "Where `cmake --install --component python` puts the fido package (empty: the interpreter's site-packages)")
+if(FIDO_PYTHON_INSTALL_DIR)
+  set(fido_python_install_dir ${FIDO_PYTHON_INSTALL_DIR})
+else()
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib'))"
+                  OUTPUT_VARIABLE fido_python_install_dir OUTPUT_STRIP_TRAILING_WHITESPACE
+                  COMMAND_ERROR_IS_FATAL ANY)
+endif()
 # For the tests (tests/python), which run under the same interpreter.
 set(FIDO_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} PARENT_SCOPE)
-message(STATUS "fido Python package: ${Python3_EXECUTABLE} (${Python3_VERSION}), installs into ${FIDO_PYTHON_INSTALL_DIR}")
+message(STATUS "fido Python package: ${Python3_EXECUTABLE} (${Python3_VERSION}), installs into ${fido_python_install_dir}")
 
 set(fido_python_dir ${PROJECT_BINARY_DIR}/python/fido)
 # NO_EXTRAS: no link-time optimisation, which only slowed the link (the per-call cost is measured
@@ -57,8 +64,8 @@ foreach(file ${fido_python_files})
   configure_file(fido/${file} ${fido_python_dir}/${file} COPYONLY)
 endforeach()
 
-install(TARGETS fido_python LIBRARY DESTINATION ${FIDO_PYTHON_INSTALL_DIR}/fido
+install(TARGETS fido_python LIBRARY DESTINATION ${fido_python_install_dir}/fido
         COMPONENT python EXCLUDE_FROM_ALL)
 list(TRANSFORM fido_python_files PREPEND ${fido_python_dir}/)
-install(FILES ${fido_python_files} DESTINATION ${FIDO_PYTHON_INSTALL_DIR}/fido
+install(FILES ${fido_python_files} DESTINATION ${fido_python_install_dir}/fido
         COMPONENT python EXCLUDE_FROM_ALL)
