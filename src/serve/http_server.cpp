@@ -610,7 +610,16 @@ void HttpServer::start() {
     impl_->accept();
     impl_->tick();
   });
-  impl_->thread = std::thread([this] { impl_->io.run(); });
+  impl_->thread = std::thread([this] {
+    // A handler that throws (out of memory) loses its connection, not the server.
+    for (;;) {
+      try {
+        impl_->io.run();
+        return;
+      } catch (const std::exception&) {
+      }
+    }
+  });
 }
 
 void HttpServer::stop() {

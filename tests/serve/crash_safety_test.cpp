@@ -22,7 +22,7 @@
 #include "fido/control_system.h"
 #include "fido/rng.h"
 #include "serve/server_process.h"
-#include "serve/temp_dir.h"
+#include "support/temp_dir.h"
 
 // Last: httplib.h brings in <resolv.h>, whose `_res` macro breaks Eigen's headers.
 #include <httplib.h>
@@ -86,7 +86,7 @@ class CrashSafety : public ::testing::Test {
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   }
 
-  testing::TempDir temp_{"fido_crash_safety"};
+  fido::testing::TempDir temp_;
   const fs::path& dir_ = temp_.path();
 };
 

@@ -17,7 +17,7 @@
 #include "fido/rng.h"
 #include "fido/serve/sim_robot.h"
 #include "fido/serve/training_session.h"
-#include "serve/temp_dir.h"
+#include "support/temp_dir.h"
 
 // Last: httplib.h brings in <resolv.h>, whose `_res` macro breaks Eigen's headers.
 #include <httplib.h>
@@ -33,7 +33,7 @@ const std::string kToken = "test-token-0123456789abcdef";
 class HttpApi : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::make_unique<testing::TempDir>("fido_http_test");
+    dir_ = std::make_unique<fido::testing::TempDir>();
     SessionConfig c;
     c.rate_hz = 200;
     c.model = *dir_ / "robot.fido";
@@ -84,7 +84,7 @@ class HttpApi : public ::testing::Test {
     EXPECT_EQ(after["last_reward"], before["last_reward"]) << path << " " << body;
   }
 
-  std::unique_ptr<testing::TempDir> dir_;
+  std::unique_ptr<fido::testing::TempDir> dir_;
   std::unique_ptr<TrainingSession> session_;
   std::unique_ptr<HttpServer> server_;
   std::unique_ptr<httplib::Client> client_;

@@ -30,9 +30,8 @@
 
 #include "fido/bench/latency_stats.h"
 #include "fido/rng.h"
-#include "fido/serve/http_server.h"
-#include "fido/serve/sim_robot.h"
 #include "fido/serve/training_session.h"
+#include "serve/loopback_server.h"
 
 // Last: httplib.h brings in <resolv.h>, whose `_res` macro breaks Eigen's headers.
 #include <httplib.h>
@@ -134,20 +133,12 @@ Round run_round(TrainingSession& session, int port, std::uint64_t seed) {
 }
 
 TEST(ServeLoad, FiftyClientsStreamAndRewardForTenSeconds) {
-  SessionConfig config;
-  config.rate_hz = 10;
-  config.seed = 1;
-  TrainingSession session(std::make_unique<SimRobot>("drive", 1), config);
-  ServerConfig server_config;
-  server_config.port = 0;
-  server_config.token = kToken;
-  HttpServer server(session, server_config);
-  server.start();
-  while (session.status().actions == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  testing::LoopbackServer loopback(10, kToken);
+  TrainingSession& session = loopback.session;
 
   std::vector<double> p99s;
   for (int r = 0; r < kRounds; ++r) {
-    const Round round = run_round(session, server.port(), static_cast<std::uint64_t>(r + 1));
+    const Round round = run_round(session, loopback.port(), static_cast<std::uint64_t>(r + 1));
     ASSERT_GT(round.reward.count(), 0u);
     const double p99 = round.reward.quantile_us(0.99) / 1000.0;
     p99s.push_back(p99);

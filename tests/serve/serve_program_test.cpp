@@ -12,7 +12,7 @@
 
 #include "fido/control_system.h"
 #include "serve/server_process.h"
-#include "serve/temp_dir.h"
+#include "support/temp_dir.h"
 
 // Last: httplib.h brings in <resolv.h>, whose `_res` macro breaks Eigen's headers.
 #include <httplib.h>
@@ -56,7 +56,7 @@ class ServeProgram : public ::testing::Test {
   }
   fs::path model() const { return dir_ / "robot.fido"; }
 
-  testing::TempDir temp_{"fido_serve_program"};
+  fido::testing::TempDir temp_;
   const fs::path& dir_ = temp_.path();
 };
 

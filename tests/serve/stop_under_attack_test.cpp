@@ -30,10 +30,9 @@
 
 #include "fido/bench/latency_stats.h"
 #include "fido/rng.h"
-#include "fido/serve/http_server.h"
-#include "fido/serve/sim_robot.h"
 #include "fido/serve/training_session.h"
 #include "serve/attack_clients.h"
+#include "serve/loopback_server.h"
 
 // Last: httplib.h brings in <resolv.h>, whose `_res` macro breaks Eigen's headers.
 #include <httplib.h>
@@ -193,19 +192,11 @@ std::vector<Attack> attacks() {
 }
 
 TEST(StopUnderAttack, StopAndStatusAnswerWithin100msAndNoRewardIsLost) {
-  SessionConfig config;
   // Fast enough that the robot has acted again, and can be rewarded, soon after each probe's
   // STOP and return to train (a reward applies to an action taken after the mode change).
-  config.rate_hz = 50;
-  config.seed = 1;
-  TrainingSession session(std::make_unique<SimRobot>("drive", 1), config);
-  ServerConfig server_config;
-  server_config.port = 0;
-  server_config.token = kToken;
-  HttpServer server(session, server_config);
-  server.start();
-  const int port = server.port();
-  while (session.status().actions == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  testing::LoopbackServer loopback(50, kToken);
+  TrainingSession& session = loopback.session;
+  const int port = loopback.port();
 
   const std::vector<Attack> all = attacks();
   std::vector<std::vector<double>> stop_p99(all.size()), status_p99(all.size());

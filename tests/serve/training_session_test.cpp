@@ -17,14 +17,14 @@
 #include "fido/errors.h"
 #include "fido/serve/sim_robot.h"
 #include "serve/scripted_robot.h"
-#include "serve/temp_dir.h"
+#include "support/temp_dir.h"
 
 namespace fido::serve {
 namespace {
 
 using testing::RobotLog;
 using testing::ScriptedRobot;
-using testing::TempDir;
+using fido::testing::TempDir;
 namespace fs = std::filesystem;
 
 // Polls `done` until it holds or two seconds pass.
