@@ -27,6 +27,7 @@
 #include <utility>
 #include <vector>
 
+#include "fido/rng.h"
 #include "persist/archive.h"
 #include "persist/byte_io.h"
 #include "persist/model_format.h"
@@ -59,6 +60,18 @@ template <class Ar, Persisted<Provenance> P>
 void serialize(Ar& ar, P& p) {
   ar.since(2, p.writer, "writer");
   if constexpr (Ar::loading) check_writer(ar, p.writer);
+}
+
+// A learner's random generator: its four words (a reader refuses the all-zero state, from which
+// xoshiro256** never leaves).
+template <class Ar, Persisted<Rng> R>
+void serialize(Ar& ar, R& rng) {
+  Rng::State state{};
+  ar.staged(rng.state(), state, "random generator state");
+  if constexpr (Ar::loading) {
+    ar.require(state != Rng::State{}, "corrupted: the random generator's state is all zero");
+    rng.set_state(state);
+  }
 }
 
 // The provenance at the start of a model's payload, of any kind: for messages about a model.

@@ -86,12 +86,7 @@ void check_network(Reader& ar, const nn::Network& net, const ControlSystemConfig
 template <class Ar, Persisted<ControlSystem::Impl> M>
 void serialize_state(Ar& ar, M& m) {
   const ControlSystemConfig& c = m.config;
-  Rng::State rng{};
-  ar.staged(m.rng.state(), rng, "random generator state");
-  if constexpr (Ar::loading) {
-    ar.require(rng != Rng::State{}, "corrupted: the random generator's state is all zero");
-    m.rng.set_state(rng);
-  }
+  ar(m.rng, "random generator");
   ar(m.model.network(), "network");
   if constexpr (Ar::loading) check_network(ar, m.model.network(), c);
   serialize_trainer_state(ar, m.model.trainer(), m.model.network());

@@ -66,12 +66,7 @@ void check_replayed_actions(Reader& ar, const rl::ReplayMemory& replay, std::siz
 template <class Ar, Persisted<DiscreteQLearner::Impl> M>
 void serialize_state(Ar& ar, M& m) {
   const DiscreteQLearnerConfig& c = m.config;
-  Rng::State rng{};
-  ar.staged(m.rng.state(), rng, "random generator state");
-  if constexpr (Ar::loading) {
-    ar.require(rng != Rng::State{}, "corrupted: the random generator's state is all zero");
-    m.rng.set_state(rng);
-  }
+  ar(m.rng, "random generator");
   ar(m.net, "network");
   if constexpr (Ar::loading) check_network(ar, m.net, c);
   serialize_trainer_state(ar, m.trainer, m.net);
