@@ -34,11 +34,12 @@
 // each version and tests/persist/model_fixtures_test.cpp loads them all.
 //
 // Adding a field (what format version 2 did with Provenance::writer, learner_io.h):
-//   1. Raise kFormatVersion (model_format.h) to N. Then add the field where it belongs, with the
-//      default that old files must load with as its initial value:
+//   1. Raise kFormatVersion (model_format.h) to N. Then add the field where it belongs:
 //        ar.since(N, c.new_field, "new_field");
-//      Writing always writes it; reading reads it from files of version >= N and leaves the
-//      default otherwise. A default that depends on other fields goes in
+//      Writing always writes it; reading reads it from files of version >= N and otherwise leaves
+//      the value the object held before reading, which is the default old files load with: a
+//      config field's member initializer (decode_model reads into a default config), or what
+//      Impl(config) set for a state field. A default that depends on other fields goes in
 //      `if constexpr (Ar::loading) if (ar.version() < N) ...`.
 //   2. Add the field's validation where the rest of its owner's is (for a config: validate()).
 //   3. Run build/tests/persist/make_model_fixtures tests/data/models once, which adds the
