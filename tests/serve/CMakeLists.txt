@@ -2,6 +2,9 @@
 fido_test(serve_training_session_test training_session_test.cpp)
 target_link_libraries(serve_training_session_test PRIVATE fido::serve)
 
+fido_test(serve_api_request_test api_request_test.cpp)
+target_link_libraries(serve_api_request_test PRIVATE fido::serve)
+
 # The HTTP request fuzz target (fuzz/http_request.cpp) over its seeds and past findings.
 fido_test(serve_http_request_fuzz_regression_test http_request_fuzz_regression_test.cpp
           ${PROJECT_SOURCE_DIR}/fuzz/http_request.cpp)
