@@ -2,6 +2,7 @@
 #include <fido/learner.h>
 
 #include <span>
+#include <string>
 #include <vector>
 
 #include "python/bind_learner.h"
@@ -117,10 +118,17 @@ void bind_learner_interface(py::module_& m) {
       const LearnerLock lock(held);
       s = held.learner().stats();
     }
-    const auto parts = s.actions != 0 ? py::str("{} actions").format(s.actions)
-                                      : py::str("{} wires").format(s.wires);
-    return py::str("<fido.{} after {} rewards: {} hidden neurons, {}>")
-        .format(self.get_type().attr("__name__"), s.rewards, s.hidden_neurons, parts);
+    // What the learner has of these (a kernel learner has no neurons); always its memory.
+    std::string shape;
+    const auto add = [&shape](std::size_t n, const char* what) {
+      if (n != 0) shape += std::to_string(n) + " " + what + ", ";
+    };
+    add(s.hidden_neurons, "hidden neurons");
+    add(s.wires, "wires");
+    add(s.actions, "actions");
+    shape += std::to_string(s.replay_size) + " experiences in memory";
+    return py::str("<fido.{} after {} rewards: {}>")
+        .format(self.get_type().attr("__name__"), s.rewards, shape);
   });
 }
 

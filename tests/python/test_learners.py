@@ -108,8 +108,10 @@ def test_stats_describe_each_learner():
     d = discrete.stats()
     assert (d.rewards, d.actions, d.wires) == (20, 5, 0)
     assert d.temperature == 0.15
-    assert repr(discrete) == "<fido.DiscreteQLearner after 20 rewards: 12 hidden neurons, 5 actions>"
-    assert repr(control) == "<fido.ControlSystem after 20 rewards: 12 hidden neurons, 4 wires>"
+    assert repr(discrete) == ("<fido.DiscreteQLearner after 20 rewards: 12 hidden neurons, 5 actions, "
+                              "20 experiences in memory>")
+    assert repr(control) == ("<fido.ControlSystem after 20 rewards: 12 hidden neurons, 4 wires, "
+                             "20 experiences in memory>")
 
 
 def test_uncertainty_and_temperature_follow_rewards():
