@@ -200,6 +200,7 @@ struct ServerState {
   // Open connections, oldest first: those that have not shown the token yet, and the others.
   std::list<std::shared_ptr<HttpConnection>> anonymous, trusted;
   std::size_t streams = 0;
+  std::uint32_t connection_counter = 0;  // spreads the anonymous timeouts
   // The latest event as a chunk, built once per session version and shared by every stream.
   std::uint64_t event_version = 0;
   std::shared_ptr<const std::string> event_chunk;
@@ -289,8 +290,16 @@ void HttpConnection::trust() {
 }
 
 void HttpConnection::read_head() {
-  arm(trusted_ ? Clock::duration(server_.config.idle_timeout)
-               : Clock::duration(server_.config.anonymous_timeout));
+  if (trusted_) {
+    arm(server_.config.idle_timeout);
+  } else {
+    // Spread over [1, 1.5) x anonymous_timeout, so that connections opened together do not all
+    // time out together, and their clients do not all reconnect in one burst that a STOP's new
+    // connection would queue behind (measured: one STOP in 96 took 98 ms under 500 idle ones).
+    const auto base = std::chrono::duration_cast<std::chrono::microseconds>(server_.config.anonymous_timeout);
+    const auto spread = (++server_.connection_counter * 2654435761u) % 1000u;
+    arm(base + base * static_cast<long>(spread) / 2000);
+  }
   parser_.emplace();
   parser_->header_limit(kHeaderLimit);
   parser_->body_limit(std::numeric_limits<std::uint64_t>::max());  // checked in on_head

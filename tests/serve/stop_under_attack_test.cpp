@@ -16,6 +16,7 @@
 // Labelled `load` and run alone (RUN_SERIAL), like the load test: it measures latency. The bounds
 // are checked on the median over three rounds of each round's p99.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <atomic>
@@ -191,7 +192,16 @@ std::vector<Attack> attacks() {
   };
 }
 
+// The attackers' and the server's connections share this process: 1500 and more open files.
+void allow_open_files(rlim_t wanted) {
+  rlimit limit{};
+  if (::getrlimit(RLIMIT_NOFILE, &limit) != 0 || limit.rlim_cur >= wanted) return;
+  limit.rlim_cur = std::min(wanted, limit.rlim_max);
+  ::setrlimit(RLIMIT_NOFILE, &limit);
+}
+
 TEST(StopUnderAttack, StopAndStatusAnswerWithin100msAndNoRewardIsLost) {
+  allow_open_files(4096);
   // Fast enough that the robot has acted again, and can be rewarded, soon after each probe's
   // STOP and return to train (a reward applies to an action taken after the mode change).
   testing::LoopbackServer loopback(50, kToken);
