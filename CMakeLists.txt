@@ -120,11 +120,16 @@ add_library(fido_sim
   src/sim/float_task.cpp
   src/sim/kinematics.cpp
   src/sim/line_task.cpp
+  src/sim/motors.cpp
   src/sim/render.cpp
   src/sim/sensors.cpp
   src/sim/simulator.cpp
   src/sim/task.cpp
   src/sim/task_support.cpp
+  src/sim/thing_one.cpp
+  src/sim/thing_three.cpp
+  src/sim/thing_two.cpp
+  src/sim/wheeled.cpp
   src/sim/world.cpp
 )
 add_library(fido::sim ALIAS fido_sim)

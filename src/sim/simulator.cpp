@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "wheeled.h"
+
 namespace fido::sim {
 
 Simulator::Simulator(const SimulatorConfig& config, std::uint64_t seed)
@@ -20,12 +22,7 @@ void Simulator::step(std::span<const double> motors) {
   const Pose after = body_.step(before, motors);  // validates motors first
   world_.outputs.motors.assign(motors.begin(), motors.end());
   for (double& m : world_.outputs.motors) m = std::fmax(-1.0, std::fmin(1.0, m));
-  const Vec2 velocity = after.position - before.position;
-  world_.motion.acceleration = velocity - world_.motion.velocity;
-  world_.motion.velocity = velocity;
-  world_.motion.turn = wrap_angle(after.heading - before.heading);
-  world_.robot = after;
-  world_.record_trail();
+  detail::record_motion(world_, before, after);
 }
 
 void Simulator::place_robot(const Pose& pose) {

@@ -1,9 +1,12 @@
-# Tests of the simulator (include/fido/sim/) and the benchmark tasks of BENCHMARK.md.
+# Tests of the simulator (include/fido/sim/), the benchmark tasks of BENCHMARK.md and the paper's
+# three robots.
 fido_test(kinematics_test kinematics_test.cpp)
 fido_test(sensors_test sensors_test.cpp)
 fido_test(determinism_test determinism_test.cpp)
 fido_test(render_test render_test.cpp)
 fido_test(task_test task_test.cpp)
-foreach(test kinematics_test sensors_test determinism_test render_test task_test)
+fido_test(hardware_bodies_test hardware_bodies_test.cpp)
+foreach(test kinematics_test sensors_test determinism_test render_test task_test
+             hardware_bodies_test)
   target_link_libraries(${test} PRIVATE fido::sim)
 endforeach()
