@@ -127,8 +127,12 @@ add_library(fido_sim
   src/sim/task.cpp
   src/sim/task_support.cpp
   src/sim/thing_one.cpp
+  src/sim/thing_one_tasks.cpp
   src/sim/thing_three.cpp
+  src/sim/thing_three_tasks.cpp
   src/sim/thing_two.cpp
+  src/sim/thing_two_tasks.cpp
+  src/sim/trial_window.cpp
   src/sim/wheeled.cpp
   src/sim/world.cpp
 )

@@ -14,7 +14,8 @@ namespace fido::python {
 
 void bind_sim(py::module_& sim) {
   sim.doc() =
-      "The headless robot simulator's benchmark tasks: flash, float, drive, line, noisy-line.";
+      "The headless robot simulator's benchmark tasks: flash, float, drive, line, noisy-line, and "
+      "the paper's hardware tasks (fido.sim.task_names() lists them all).";
   py::class_<sim::Task> task(
       sim, "Task", R"(A benchmark task: a simulated world, its reward, and its solved predicate.
 
@@ -74,8 +75,8 @@ A task is deterministic from its seed. It is not thread-safe.)");
 
   sim.def(
       "make_task", [](const std::string& name) { return sim::make_task(name); }, py::arg("name"),
-      "A new task by name: 'flash', 'float', 'drive', 'line' or 'noisy-line'. Raises ValueError "
-      "for another name.");
+      "A new task by name, one of task_names(): 'flash', 'float', 'drive', 'line', 'noisy-line' "
+      "and the hardware tasks ('stay-still', 'fetch', ...). Raises ValueError for another name.");
   sim.def("task_names", &sim::task_names, "The names make_task() accepts.");
   set_public_module(sim.attr("make_task"), "fido.sim");
   set_public_module(sim.attr("task_names"), "fido.sim");

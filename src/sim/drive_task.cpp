@@ -84,8 +84,7 @@ double DriveTask::step(std::span<const double> action) {
 }
 
 bool DriveTask::solved(const Learner& learner) const {
-  std::size_t successes = 0;
-  for (std::size_t i = 0; i < evaluation_placements_.size(); ++i) {
+  return detail::enough_successes(kEvaluationPlacements, kEvaluationSuccesses, [&](std::size_t i) {
     const Placement& p = evaluation_placements_[i];
     Pose robot = p.robot;
     for (int t = 0; t < kEvaluationSteps; ++t) {
@@ -93,16 +92,10 @@ bool DriveTask::solved(const Learner& learner) const {
       detail::checked_action(learner.best_action(drive_state(robot, p.target)), spec_,
                              "best_action", wheels);
       robot = drive(robot, wheels);
-      if (norm(p.target - robot.position) <= detail::kReachDistance) {
-        ++successes;
-        break;
-      }
+      if (norm(p.target - robot.position) <= detail::kReachDistance) return true;
     }
-    const std::size_t failures = i + 1 - successes;
-    if (failures > kEvaluationPlacements - kEvaluationSuccesses) return false;
-    if (successes >= kEvaluationSuccesses) return true;
-  }
-  return successes >= kEvaluationSuccesses;
+    return false;
+  });
 }
 
 }  // namespace fido::sim

@@ -78,8 +78,7 @@ double FloatTask::step(std::span<const double> action) {
 }
 
 bool FloatTask::solved(const Learner& learner) const {
-  std::size_t successes = 0;
-  for (std::size_t i = 0; i < evaluation_targets_.size(); ++i) {
+  return detail::enough_successes(kEvaluationPlacements, kEvaluationSuccesses, [&](std::size_t i) {
     const Vec2 target = evaluation_targets_[i];
     Vec2 robot{};
     for (int t = 0; t < kEvaluationSteps; ++t) {
@@ -87,16 +86,10 @@ bool FloatTask::solved(const Learner& learner) const {
       detail::checked_action(learner.best_action(float_state(robot, target)), spec_,
                              "best_action", v);
       robot += Vec2{v[0], v[1]};
-      if (norm(target - robot) <= detail::kReachDistance) {
-        ++successes;
-        break;
-      }
+      if (norm(target - robot) <= detail::kReachDistance) return true;
     }
-    const std::size_t failures = i + 1 - successes;
-    if (failures > kEvaluationPlacements - kEvaluationSuccesses) return false;
-    if (successes >= kEvaluationSuccesses) return true;
-  }
-  return successes >= kEvaluationSuccesses;
+    return false;
+  });
 }
 
 }  // namespace fido::sim

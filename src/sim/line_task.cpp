@@ -12,8 +12,6 @@ namespace {
 
 constexpr double kStateScale = 150.0;   // px: s/150 is clamped into [-1, 1]
 constexpr double kRewardScale = 30.0;   // px: the largest step
-constexpr double kBand = 60.0;          // px: |s| <= this counts as on the line
-constexpr double kMinProgress = 10.0;   // px/step: mean progress that counts as moving forward
 constexpr double kMinOffset = 100.0;    // px: placements' |s| lies in [kMinOffset, kMaxOffset]
 constexpr double kMaxOffset = 300.0;
 constexpr int kEvaluationSteps = 80;
@@ -45,16 +43,6 @@ Pose draw_placement(Rng& rng) {
 Rng evaluation_noise(std::size_t placement) { return Rng(kEvaluationSeed + 1 + placement); }
 
 }  // namespace
-
-bool LineTask::Window::record(double s_after, double progress_step) {
-  in_band_steps = std::abs(s_after) <= kBand ? in_band_steps + 1 : 0;
-  progress[next] = progress_step;
-  next = (next + 1) % kWindow;
-  if (in_band_steps < kWindow) return false;
-  double total = 0.0;
-  for (double p : progress) total += p;
-  return total / static_cast<double>(kWindow) >= kMinProgress;
-}
 
 LineTask::LineTask(bool noisy)
     : noisy_(noisy),
@@ -109,8 +97,7 @@ double LineTask::step(std::span<const double> action) {
 }
 
 bool LineTask::solved(const Learner& learner) const {
-  std::size_t successes = 0;
-  for (std::size_t i = 0; i < evaluation_placements_.size(); ++i) {
+  return detail::enough_successes(kEvaluationPlacements, kEvaluationSuccesses, [&](std::size_t i) {
     Rng noise = evaluation_noise(i);
     Pose robot = evaluation_placements_[i];
     Window window;
@@ -123,17 +110,11 @@ bool LineTask::solved(const Learner& learner) const {
                              spec_, "best_action", wheels);
       const Pose before = robot;
       robot = drive(before, wheels);
-      if (window.record(robot.position.y, robot.position.x - before.position.x)) {
-        ++successes;
-        break;
-      }
+      if (window.record(robot.position.y, robot.position.x - before.position.x)) return true;
       if (noisy_) input = noise.uniform(-1.0, 1.0);
     }
-    const std::size_t failures = i + 1 - successes;
-    if (failures > kEvaluationPlacements - kEvaluationSuccesses) return false;
-    if (successes >= kEvaluationSuccesses) return true;
-  }
-  return successes >= kEvaluationSuccesses;
+    return false;
+  });
 }
 
 }  // namespace fido::sim

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <cstddef>
 #include <span>
 #include <string>
@@ -37,6 +38,25 @@ void checked_action(std::span<const double> action, const TaskSpec& spec, const 
 Vec2 draw_target(Rng& rng, Vec2 centre);
 // A heading uniform in (-pi, pi].
 double draw_heading(Rng& rng);
+
+// The placement predicates' rule: true when succeeds(i) holds for at least `needed` of
+// i = 0 .. count - 1. Stops as soon as the answer is known, in either direction.
+template <class Succeeds>
+bool enough_successes(std::size_t count, std::size_t needed, const Succeeds& succeeds) {
+  std::size_t successes = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (succeeds(i)) ++successes;
+    if (successes >= needed) return true;
+    if (i + 1 - successes > count - needed) return false;
+  }
+  return successes >= needed;
+}
+
+// A seed for stream `stream` of a run's `seed`, unrelated to the seed itself (a robot is built
+// from the seed; its placements come from another stream).
+inline std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t stream) {
+  return seed ^ (0x9E3779B97F4A7C15ULL * (stream + 1));
+}
 
 // Moves world.target to `position` mid-trial (float, drive). Throws std::invalid_argument naming
 // `task` for a non-finite position, leaving the world unchanged.

@@ -23,7 +23,7 @@ namespace fido::bench::testing {
 // 1 - |b - v|. Solved when the greedy action is within 0.15 of v at v = 0.1, 0.5, 0.9.
 class CopyTask final : public sim::Task {
  public:
-  CopyTask() : spec_{"copy", 1, {0.0}, {1.0}} {}
+  CopyTask() : spec_{"copy", 1, {0.0}, {1.0}, 1, {}} {}
   const sim::TaskSpec& spec() const override { return spec_; }
   void reset(std::uint64_t seed) override {
     rng_.reseed(seed);
@@ -60,7 +60,7 @@ class CopyTask final : public sim::Task {
 class ScriptedTask final : public sim::Task {
  public:
   using SolveAt = std::function<std::size_t(std::uint64_t seed)>;
-  explicit ScriptedTask(SolveAt solve_at) : spec_{"scripted", 1, {0.0}, {1.0}}, solve_at_(solve_at) {}
+  explicit ScriptedTask(SolveAt solve_at) : spec_{"scripted", 1, {0.0}, {1.0}, 1, {}}, solve_at_(solve_at) {}
 
   const sim::TaskSpec& spec() const override { return spec_; }
   void reset(std::uint64_t seed) override {
@@ -84,6 +84,8 @@ class ScriptedTask final : public sim::Task {
 
   std::uint64_t seed() const { return seed_; }
   std::size_t steps() const { return steps_; }
+  // The protocol takes this many actions per reward iteration.
+  void set_actions_per_reward(std::size_t k) { spec_.actions_per_reward = k; }
   int resets = 0;
   mutable int solved_calls = 0;
   double solved_delay_us = 0.0;  // solved() takes this long (its cost must not be counted)
@@ -132,11 +134,40 @@ inline std::size_t default_solve_at(std::uint64_t seed) {
   return seed % 5 == 0 ? 0 : static_cast<std::size_t>(seed % 7) + 1;
 }
 
+// A task that starts from a trained learner: its pretraining_task() is a ScriptedTask solved at
+// step pretrain_solve_at (never when 0); the task itself is a ScriptedTask solved at solve_at.
+class PretrainedTask final : public sim::Task {
+ public:
+  PretrainedTask(std::size_t pretrain_solve_at, std::size_t solve_at)
+      : pretrain_solve_at_(pretrain_solve_at),
+        counted_([solve_at](std::uint64_t) { return solve_at; }) {
+    spec_ = counted_.spec();
+    spec_.name = "pretrained";
+  }
+  const sim::TaskSpec& spec() const override { return spec_; }
+  void reset(std::uint64_t seed) override { counted_.reset(seed); }
+  std::vector<double> observe() const override { return counted_.observe(); }
+  double step(std::span<const double> action) override { return counted_.step(action); }
+  bool solved(const Learner& learner) const override { return counted_.solved(learner); }
+  std::uint64_t trials_completed() const override { return 0; }
+  std::unique_ptr<sim::Task> pretraining_task() const override {
+    const std::size_t at = pretrain_solve_at_;
+    return std::make_unique<ScriptedTask>([at](std::uint64_t) { return at; });
+  }
+  const ScriptedTask& counted() const { return counted_; }
+
+ private:
+  std::size_t pretrain_solve_at_;
+  ScriptedTask counted_;
+  sim::TaskSpec spec_;
+};
+
 inline std::vector<std::string> fake_task_names() { return {"copy", "scripted"}; }
 
 inline std::unique_ptr<sim::Task> make_fake_task(std::string_view name) {
   if (name == "copy") return std::make_unique<CopyTask>();
   if (name == "scripted") return std::make_unique<ScriptedTask>(default_solve_at);
+  if (name == "pretrained") return std::make_unique<PretrainedTask>(4, 3);
   throw std::invalid_argument("make_fake_task: unknown task " + std::string(name));
 }
 

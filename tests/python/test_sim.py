@@ -12,6 +12,16 @@ SPECS = {  # BENCHMARK.md: state dims and action box of each task
     "drive": (2, [-1.0, -1.0], [1.0, 1.0]),
     "line": (3, [-1.0, -1.0], [1.0, 1.0]),
     "noisy-line": (4, [-1.0, -1.0], [1.0, 1.0]),
+    # docs/hardware-tasks.md: the paper's three robots
+    "stay-still": (4, [-1.0] * 2, [1.0] * 2),
+    "drive-to-point": (2, [-1.0] * 2, [1.0] * 2),
+    "drive-straight": (3, [-1.0] * 3, [1.0] * 3),
+    "line-following": (1, [-1.0] * 3, [1.0] * 3),
+    "fetch": (3, [-1.0] * 3, [1.0] * 3),
+    "limping-line-following": (1, [-1.0] * 3, [1.0] * 3),
+    "limping-line-following-fresh": (1, [-1.0] * 3, [1.0] * 3),
+    "draw-square": (2, [-1.0] * 2, [1.0] * 2),
+    "ping-pong": (3, [-1.0] * 2, [1.0] * 2),
 }
 
 

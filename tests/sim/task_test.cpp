@@ -12,24 +12,12 @@
 #include <vector>
 
 #include "fido/sim/benchmark_tasks.h"
+#include "support/scripted_learner.h"
 
 namespace fido::sim {
 namespace {
 
-// A Learner whose greedy action is a fixed function of the state: a perfect or a useless policy.
-class Scripted final : public Learner {
- public:
-  using Policy = std::function<std::vector<double>(std::span<const double>)>;
-  explicit Scripted(Policy policy) : policy_(std::move(policy)) {}
-  std::vector<double> choose_action(std::span<const double> s) override { return policy_(s); }
-  std::vector<double> best_action(std::span<const double> s) const override { return policy_(s); }
-  void reward(double, std::span<const double>) override {}
-  void reset() override {}
-  LearnerStats stats() const override { return {}; }
-
- private:
-  Policy policy_;
-};
+using Scripted = fido::testing::ScriptedLearner;
 
 // Steers a differential drive toward heading error `error` (rad): spins in place when far off,
 // otherwise drives forward turning by exactly `error` this step (turn = 0.75·t rad/step).
@@ -62,9 +50,13 @@ const Scripted& perfect(const std::string& name) {
   return kLinePerfect;
 }
 
+// BENCHMARK.md's five tasks (the hardware ones have tests of their own).
+std::vector<std::string> simulated_tasks() { return task_suites().front().tasks; }
+
 TEST(Tasks, NamesAndSpecs) {
   const std::vector<std::string> names{"flash", "float", "drive", "line", "noisy-line"};
-  EXPECT_EQ(task_names(), names);
+  EXPECT_EQ(simulated_tasks(), names);
+  EXPECT_EQ(task_suites().front().name, "simulated");
   const std::vector<std::size_t> dims{1, 2, 2, 3, 4};
   for (std::size_t i = 0; i < names.size(); ++i) {
     const auto task = make_task(names[i]);
@@ -83,7 +75,7 @@ TEST(Tasks, NamesAndSpecs) {
 }
 
 TEST(Tasks, PerfectPolicySolvesEveryTask) {
-  for (const std::string& name : task_names()) {
+  for (const std::string& name : simulated_tasks()) {
     const auto task = make_task(name);
     for (std::uint64_t seed : {0u, 1u, 77u}) {
       task->reset(seed);
@@ -93,7 +85,7 @@ TEST(Tasks, PerfectPolicySolvesEveryTask) {
 }
 
 TEST(Tasks, UselessPolicySolvesNone) {
-  for (const std::string& name : task_names()) {
+  for (const std::string& name : simulated_tasks()) {
     const auto task = make_task(name);
     EXPECT_FALSE(task->solved(name == "flash" ? kZero : kZeros)) << name;
   }

@@ -18,6 +18,7 @@
 #include "fido/rng.h"
 #include "fido/sim/geometry.h"
 #include "fido/sim/task.h"
+#include "fido/sim/trial_window.h"
 #include "fido/sim/world.h"
 
 namespace fido::sim {
@@ -136,7 +137,7 @@ class DriveTask final : public Task {
 // come from evaluation Rngs of its own.
 class LineTask final : public Task {
  public:
-  static constexpr std::size_t kWindow = 10;  // steps in the trial-end window
+  static constexpr std::size_t kWindow = TrialWindow::kSteps;  // steps in the trial-end window
 
   explicit LineTask(bool noisy);
   const TaskSpec& spec() const override { return spec_; }
@@ -151,14 +152,8 @@ class LineTask final : public Task {
   void place(const Pose& robot);
   const World& world() const { return world_; }
 
-  // The trial-end test's memory: the last kWindow steps.
-  struct Window {
-    std::size_t in_band_steps = 0;  // consecutive steps ending with |s| <= 60
-    std::array<double, kWindow> progress{};
-    std::size_t next = 0;  // ring index into progress
-    // Records one step; returns true when the trial ends with it.
-    bool record(double s_after, double progress_step);
-  };
+  // The trial-end test's memory: the last kWindow steps, band 60 px, mean progress 10 px/step.
+  using Window = TrialWindow;
 
  private:
   void start_trial();

@@ -2,11 +2,14 @@
 // reward it is given, and the solved predicate that tests the learner's greedy policy.
 //
 // A Task is deterministic from its seed. The benchmark protocol drives it as:
+//   if (auto first = task.pretraining_task())   // only tasks that start from a trained learner
+//     train `learner` on *first by the loop below (same seed, same cap), not counted
 //   task.reset(seed_of_run);
 //   for iteration = 1..cap:
-//     a = learner.choose_action(task.observe());
-//     r = task.step(a);                    // applies a; restarts the trial itself when it ends
-//     learner.reward(r, task.observe());   // the state after the action
+//     repeat spec().actions_per_reward times:
+//       a = learner.choose_action(task.observe());
+//       r = task.step(a);                  // applies a; restarts the trial itself when it ends
+//     learner.reward(r, task.observe());   // the last action's reward, the state after it
 //     if (task.solved(learner)) -> iterations = iteration
 // solved() evaluates only learner.best_action() (const) on scenarios drawn from a fixed evaluation
 // seed of the task's own, so it changes neither the learner nor the task.
@@ -15,6 +18,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -24,10 +28,26 @@
 
 namespace fido::sim {
 
+// Where the paper reports a task (its Tables 3-5 for the hardware tasks), for the benchmark's
+// tables. Empty table: the paper has no row for it (the simulated tasks, whose Table 1 and 2 the
+// benchmark prints in their own layout, and control rows such as a fresh learner on the limping
+// robot).
+struct PaperRow {
+  std::string table;               // "Table 4: Thing Two"
+  std::string task;                // the paper's name for the task, "Limping Line Following"
+  std::optional<double> iterations;    // median learning iterations
+  std::optional<double> action_ms;     // mean action selection time, ms
+  std::optional<double> training_ms;   // mean training time per iteration, ms
+};
+
 struct TaskSpec {
   std::string name;
   std::size_t state_dims = 0;
   std::vector<double> action_min, action_max;
+  // Actions the learner takes per reward iteration: the taskmaster rewards only the last of them
+  // (drive-to-point: 4, as the paper's §5.2.1 "every fourth action"). >= 1.
+  std::size_t actions_per_reward = 1;
+  PaperRow paper;
 };
 
 class Task {
@@ -46,10 +66,24 @@ class Task {
   virtual bool solved(const Learner& learner) const = 0;
   // Trials completed since reset() (for reports).
   virtual std::uint64_t trials_completed() const = 0;
+  // A task that starts from a learner already trained on another task returns a fresh instance of
+  // that task here (limping-line-following: line-following on the same robot, before a wheel is
+  // unplugged). The benchmark first trains the learner on it by the same protocol, with the same
+  // seed and cap, until it is solved or the cap is reached; those rewards are not counted. nullptr
+  // (the default): the learner starts fresh.
+  virtual std::unique_ptr<Task> pretraining_task() const { return nullptr; }
 };
 
-// "flash", "float", "drive", "line", "noisy-line". Throws std::invalid_argument for another name,
-// listing the valid ones.
+// The benchmark's suites, in order: "simulated" (BENCHMARK.md's five tasks) and "hardware" (the
+// paper's three robots, docs/hardware-tasks.md).
+struct TaskSuite {
+  std::string name;
+  std::vector<std::string> tasks;
+};
+std::vector<TaskSuite> task_suites();
+
+// Every task of every suite, in suite order: "flash", "float", "drive", "line", "noisy-line",
+// then the hardware tasks. Throws std::invalid_argument for another name, listing the valid ones.
 std::unique_ptr<Task> make_task(std::string_view name);
 std::vector<std::string> task_names();
 

@@ -1,4 +1,5 @@
-"""fido.sim: the headless robot simulator's benchmark tasks (flash, float, drive, line, noisy-line).
+"""fido.sim: the headless robot simulator's benchmark tasks (flash, float, drive, line, noisy-line)
+and the paper's hardware tasks (docs/hardware-tasks.md).
 
     task = fido.sim.make_task("flash")
     task.reset(seed)

@@ -1,0 +1,436 @@
+// The eight hardware tasks of docs/hardware-tasks.md: names and specs, rewards against
+// hand-computed values, and each solved predicate against a scripted perfect policy (one that
+// knows the robot, as a good programmer of it would) and a useless one.
+#include "fido/sim/hardware_tasks.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "fido/sim/kinematics.h"
+#include "support/scripted_learner.h"
+
+namespace fido::sim {
+namespace {
+
+using Scripted = fido::testing::ScriptedLearner;
+
+Scripted constant(std::vector<double> action) {
+  return Scripted([action](std::span<const double>) { return action; });
+}
+
+// Wheel commands that give Thing Two `twist` despite its gains (a calibrated program), scaled
+// down together when one would exceed 1.
+std::vector<double> kiwi_commands(const ThingTwo& robot, const Twist& twist) {
+  const auto u = kiwi_inverse(twist, robot.config().radius);
+  std::vector<double> c(3);
+  double largest = 1.0;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double gain = robot.motors().plugged(i) ? robot.motors().gain(i) : 1.0;
+    c[i] = robot.motors().plugged(i) ? u[i] / (robot.config().max_speed * gain) : 0.0;
+    largest = std::max(largest, std::abs(c[i]));
+  }
+  for (double& x : c) x /= largest;
+  return c;
+}
+
+// Steers a differential drive toward heading error `error`: spins in place when far off,
+// otherwise drives forward turning toward it.
+std::vector<double> steer(double error) {
+  const double t = std::clamp(error / 0.6, -1.0, 1.0);
+  if (std::abs(error) > 0.5) return {-t, t};
+  const double f = 1.0 - std::abs(t);
+  return {f - t, f + t};
+}
+
+// --- names, specs, suites -----------------------------------------------------------------------
+
+TEST(HardwareTasks, NamesSpecsAndPaperRows) {
+  const std::vector<std::string> names = {"stay-still",     "drive-to-point",
+                                          "drive-straight", "line-following",
+                                          "fetch",          "limping-line-following",
+                                          "limping-line-following-fresh",
+                                          "draw-square",    "ping-pong"};
+  EXPECT_EQ(hardware_task_names(), names);
+  const std::vector<std::size_t> dims = {4, 2, 3, 1, 3, 1, 1, 2, 3};
+  const std::vector<std::size_t> actions = {2, 2, 3, 3, 3, 3, 3, 2, 2};
+  const std::vector<std::string> tables = {"Table 3: Thing One",  "Table 3: Thing One",
+                                           "Table 4: Thing Two",  "Table 4: Thing Two",
+                                           "Table 4: Thing Two",  "Table 4: Thing Two",
+                                           "Table 4: Thing Two",  "Table 5: Thing Three",
+                                           "Table 5: Thing Three"};
+  const std::vector<double> paper = {3, 18, 13, 15, 8, 6, -1, 5, 8};
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const auto task = make_task(names[i]);
+    const TaskSpec& spec = task->spec();
+    EXPECT_EQ(spec.name, names[i]);
+    EXPECT_EQ(spec.state_dims, dims[i]) << names[i];
+    EXPECT_EQ(task->observe().size(), dims[i]) << names[i];
+    EXPECT_EQ(spec.action_min, std::vector<double>(actions[i], -1.0)) << names[i];
+    EXPECT_EQ(spec.action_max, std::vector<double>(actions[i], 1.0)) << names[i];
+    EXPECT_EQ(spec.actions_per_reward, names[i] == "drive-to-point" ? 4u : 1u) << names[i];
+    EXPECT_EQ(spec.paper.table, tables[i]) << names[i];
+    EXPECT_EQ(spec.paper.iterations.value_or(-1.0), paper[i]) << names[i];
+  }
+  const auto suites = task_suites();
+  ASSERT_EQ(suites.size(), 2u);
+  EXPECT_EQ(suites[0].name, "simulated");
+  EXPECT_EQ(suites[1].name, "hardware");
+  EXPECT_EQ(suites[1].tasks, names);
+  EXPECT_EQ(task_names().size(), 5u + names.size());
+  for (const auto& name : task_names()) EXPECT_EQ(make_task(name)->spec().name, name);
+}
+
+TEST(HardwareTasks, OnlyTheLimpingTaskStartsFromATrainedLearner) {
+  for (const auto& name : task_names()) {
+    const auto first = make_task(name)->pretraining_task();
+    if (name == "limping-line-following") {
+      ASSERT_NE(first, nullptr);
+      EXPECT_EQ(first->spec().name, "line-following");
+    } else {
+      EXPECT_EQ(first, nullptr) << name;
+    }
+  }
+}
+
+// --- stay-still ---------------------------------------------------------------------------------
+
+TEST(StayStill, RewardsStillnessAndPunishesMotion) {
+  StayStillTask task;
+  task.reset(1);
+  EXPECT_EQ(task.step(std::vector<double>{0.0, 0.0}), 1.0);
+  EXPECT_EQ(task.step(std::vector<double>{0.05, -0.05}), 1.0);  // inside the dead band
+  double reward = 0.0;
+  for (int i = 0; i < 3; ++i) reward = task.step(std::vector<double>{1.0, 1.0});
+  EXPECT_EQ(reward, -1.0);  // full speed: motion about 1, beyond the 0.5 that earns -1
+  // Motion 0.25 of full speed (both wheels at 0.25 with gains 1, after the lag) earns 0.
+  StayStillTask ideal(ThingOneConfig{30.0, 100.0, MotorImperfections::none()});
+  ideal.reset(1);
+  EXPECT_NEAR(ideal.step(std::vector<double>{0.25, 0.25}), 0.0, 1e-12);
+  EXPECT_NEAR(ideal.step(std::vector<double>{-0.1, 0.1}), 1.0 - 2.0 * (0.1 / 0.5), 1e-12);
+}
+
+TEST(StayStill, PredicateWantsTheWheelsInsideTheDeadBand) {
+  StayStillTask task;
+  task.reset(3);
+  EXPECT_TRUE(task.solved(constant({0.0, 0.0})));
+  EXPECT_TRUE(task.solved(constant({0.07, -0.07})));
+  EXPECT_FALSE(task.solved(constant({0.2, 0.2})));
+  EXPECT_FALSE(task.solved(constant({1.0, -1.0})));
+  // Still in the dark only: moving when the light is bright fails too.
+  EXPECT_FALSE(task.solved(Scripted([](std::span<const double> s) {
+    return std::vector<double>{s[0] > 0.5 ? 0.5 : 0.0, 0.0};
+  })));
+}
+
+// --- drive-to-point -----------------------------------------------------------------------------
+
+TEST(DriveToPoint, RewardIsProgressOverThirtyAndTrialsEndAtTenCentimetres) {
+  DriveToPointTask task(ThingOneConfig{30.0, 100.0, MotorImperfections::none()});
+  task.reset(1);
+  task.place({}, {500.0, 0.0});
+  EXPECT_NEAR(task.step(std::vector<double>{1.0, 1.0}), 1.0, 1e-12);
+  EXPECT_NEAR(task.distance(), 470.0, 1e-9);
+  EXPECT_NEAR(task.step(std::vector<double>{-0.5, -0.5}), -0.5, 1e-12);
+  task.place({}, {125.0, 0.0});
+  EXPECT_EQ(task.trials_completed(), 0u);
+  task.step(std::vector<double>{1.0, 1.0});  // 95 px away: the trial ends, a new one starts
+  EXPECT_EQ(task.trials_completed(), 1u);
+  EXPECT_GT(task.distance(), 100.0);
+}
+
+TEST(DriveToPoint, PerfectPolicySolvesAndUselessOnesDoNot) {
+  const Scripted perfect([](std::span<const double> s) { return steer(std::atan2(s[1], s[0])); });
+  DriveToPointTask task;
+  for (std::uint64_t seed : {0u, 1u, 77u}) {
+    task.reset(seed);
+    EXPECT_TRUE(task.solved(perfect)) << seed;
+  }
+  EXPECT_FALSE(task.solved(constant({0.0, 0.0})));
+  EXPECT_FALSE(task.solved(constant({1.0, 1.0})));
+}
+
+// --- drive-straight -----------------------------------------------------------------------------
+
+TEST(DriveStraight, RewardWeighsProgressAgainstSlipAndTurn) {
+  EXPECT_NEAR(DriveStraightTask::straightness_reward({}, {{34.64101615137754, 0.0}, 0.0}), 1.0,
+              1e-12);
+  // Half speed with 5 px of slip: (17.32 - 5) / 34.64 = 0.3557; a turn of 0.01 costs 0.2 more.
+  EXPECT_NEAR(DriveStraightTask::straightness_reward({}, {{17.32050807568877, 5.0}, 0.0}),
+              (17.32050807568877 - 5.0) / 34.64101615137754, 1e-12);
+  EXPECT_NEAR(DriveStraightTask::straightness_reward({}, {{17.32050807568877, -5.0}, 0.01}),
+              (17.32050807568877 - 5.0) / 34.64101615137754 - 0.2, 1e-12);
+  // In the frame of the step's start: facing +y, moving +y is forward.
+  EXPECT_NEAR(DriveStraightTask::straightness_reward({{}, kPi / 2}, {{0.0, 34.64101615137754}, kPi / 2}),
+              1.0, 1e-12);
+  EXPECT_EQ(DriveStraightTask::straightness_reward({}, {{}, 0.5}), -1.0);  // spinning
+}
+
+TEST(DriveStraight, OnlyACalibratedRatioSolvesIt) {
+  DriveStraightTask task;
+  for (std::uint64_t seed : {0u, 1u, 77u}) {
+    task.reset(seed);
+    const ThingTwo& robot = task.robot();
+    const Scripted perfect([&robot](std::span<const double>) {
+      return kiwi_commands(robot, {30.0, 0.0, 0.0});
+    });
+    EXPECT_TRUE(task.solved(perfect)) << seed;
+  }
+  // The nominal ratio drifts on a robot whose gains differ by 10 %.
+  task.reset(0);
+  task.robot().motors().set_gains(std::vector<double>{1.0, 0.95, 1.05});
+  EXPECT_FALSE(task.solved(constant({0.0, -1.0, 1.0})));
+  EXPECT_FALSE(task.solved(constant({0.0, 0.0, 0.0})));
+  EXPECT_FALSE(task.solved(constant({1.0, 1.0, 1.0})));
+  EXPECT_FALSE(task.solved(constant({1.0, -0.5, -0.5})));  // straight, but sideways
+}
+
+// --- line-following -----------------------------------------------------------------------------
+
+// Healthy: drive forward and strafe toward the line.
+Scripted line_perfect(const LineFollowingTask& task) {
+  return Scripted([&task](std::span<const double> s) {
+    return kiwi_commands(task.robot(), {20.0, 10.0 * s[0], 0.0});
+  });
+}
+
+TEST(LineFollowing, RewardIsNearingAndProgress) {
+  LineFollowingTask task(LineFollowingTask::Variant::healthy,
+                         ThingTwoConfig{30.0, 60.0, MotorImperfections::none()});
+  task.reset(1);
+  task.place({{0.0, 50.0}, 0.0});
+  EXPECT_EQ(task.observe()[0], -1.0);  // left of the line
+  // Straight ahead at full speed: no nearing, 34.64 px of progress: reward 0.5.
+  EXPECT_NEAR(task.step(std::vector<double>{0.0, -1.0, 1.0}), 0.5, 1e-9);
+  // A strafe right by 30 px (command (-1, 0.5, 0.5)): nearing 30, no progress.
+  EXPECT_NEAR(task.step(std::vector<double>{-1.0, 0.5, 0.5}), 0.5 * 30.0 / 34.64101615137754,
+              1e-9);
+  EXPECT_EQ(task.observe()[0], -1.0);  // y = 20 still reads left
+}
+
+TEST(LineFollowing, PerfectPolicySolvesAndUselessOnesDoNot) {
+  LineFollowingTask task(LineFollowingTask::Variant::healthy);
+  for (std::uint64_t seed : {0u, 1u, 77u}) {
+    task.reset(seed);
+    EXPECT_TRUE(task.solved(line_perfect(task))) << seed;
+    double total = 0.0;
+    const Scripted p = line_perfect(task);
+    for (int i = 0; i < 300; ++i) total += task.step(p.best_action(task.observe()));
+    EXPECT_GE(task.trials_completed(), 5u) << seed;
+    EXPECT_GT(total, 0.0);
+  }
+  EXPECT_FALSE(task.solved(constant({0.0, 0.0, 0.0})));
+  EXPECT_FALSE(task.solved(constant({0.0, -1.0, 1.0})));  // ahead, never toward the line
+  // Away from the line: strafing the wrong way.
+  EXPECT_FALSE(task.solved(Scripted([&task](std::span<const double> s) {
+    return kiwi_commands(task.robot(), {20.0, -10.0 * s[0], 0.0});
+  })));
+}
+
+// --- limping-line-following ---------------------------------------------------------------------
+
+// With wheel 1 (rear left) unplugged, the robot can only slide along the line from that wheel
+// to its centre (body direction -60°) and turn about that wheel: it drives like a car whose rear
+// axle is the dead wheel, at 60° to its heading. This policy slides and steers with that.
+Scripted limping_perfect(const LineFollowingTask& task) {
+  return Scripted([&task](std::span<const double> s) {
+    const double speed = s[0] == 0.0 ? 30.0 : 20.0;
+    const double turn = 0.2 * s[0];  // left of the line (-1): turn right
+    // The centre's velocity: `speed` along (1/2, -√3/2), plus turn × (centre - wheel 1), with the
+    // centre 60 px from the wheel at (30, -52) relative to it.
+    const double f = 0.5 * speed + 30.0 * std::sqrt(3.0) * turn;
+    const double l = -0.5 * std::sqrt(3.0) * speed + 30.0 * turn;
+    return kiwi_commands(task.robot(), {f, l, turn});
+  });
+}
+
+TEST(LimpingLineFollowing, WheelOneIsUnpluggedOnTheSameRobot) {
+  LineFollowingTask healthy(LineFollowingTask::Variant::healthy);
+  LineFollowingTask limping(LineFollowingTask::Variant::limping);
+  LineFollowingTask fresh(LineFollowingTask::Variant::limping_fresh);
+  for (std::uint64_t seed : {4u, 9u}) {
+    healthy.reset(seed);
+    limping.reset(seed);
+    fresh.reset(seed);
+    EXPECT_TRUE(healthy.robot().motors().plugged(1));
+    EXPECT_FALSE(limping.robot().motors().plugged(1));
+    EXPECT_FALSE(fresh.robot().motors().plugged(1));
+    EXPECT_TRUE(limping.robot().motors().plugged(0));
+    for (std::size_t i = 0; i < 3; ++i) {
+      EXPECT_EQ(limping.robot().motors().gain(i), healthy.robot().motors().gain(i));
+    }
+    EXPECT_EQ(limping.robot().world().robot, healthy.robot().world().robot);
+  }
+  // The healthy policy spins the limping robot about its dead wheel: it fails there.
+  limping.reset(4);
+  healthy.reset(4);
+  EXPECT_TRUE(healthy.solved(line_perfect(healthy)));
+  EXPECT_FALSE(limping.solved(line_perfect(limping)));
+}
+
+TEST(LimpingLineFollowing, PerfectPolicySolvesAndUselessOnesDoNot) {
+  for (auto variant :
+       {LineFollowingTask::Variant::limping, LineFollowingTask::Variant::limping_fresh}) {
+    LineFollowingTask task(variant);
+    for (std::uint64_t seed : {0u, 1u, 77u}) {
+      task.reset(seed);
+      EXPECT_TRUE(task.solved(limping_perfect(task))) << seed;
+    }
+    EXPECT_FALSE(task.solved(constant({0.0, 0.0, 0.0})));
+    EXPECT_FALSE(task.solved(constant({-1.0, 0.0, 1.0})));  // sliding, never steering
+  }
+}
+
+// --- fetch --------------------------------------------------------------------------------------
+
+// Translates the ZX sensor straight at the ball, as fast as the robot allows; turns in place when
+// it sees nothing.
+Scripted fetch_perfect(const FetchTask& task) {
+  return Scripted([&task](std::span<const double> s) {
+    const ThingTwoConfig& c = task.robot().config();
+    if (s[2] < 0.0) return kiwi_commands(task.robot(), {0.0, 0.0, 0.3});
+    const Vec2 ball{s[1] * c.zx_range, s[0] * c.zx_range * std::sin(c.zx_half_fov)};
+    const double d = norm(ball);
+    const double speed = std::min(30.0, d);
+    return kiwi_commands(task.robot(), {speed * ball.x / d, speed * ball.y / d, 0.0});
+  });
+}
+
+TEST(Fetch, StateAndReward) {
+  FetchTask task(ThingTwoConfig{30.0, 60.0, MotorImperfections::none(), 10.0, 0.0, 240.0, 0.6,
+                                0.0});
+  task.reset(1);
+  task.place({}, {260.0, 0.0});  // 200 px ahead of the sensor at (60, 0)
+  EXPECT_EQ(task.observe(), (std::vector<double>{0.0, 200.0 / 240.0, 1.0}));
+  EXPECT_NEAR(task.step(std::vector<double>{0.0, -1.0, 1.0}), 1.0, 1e-9);
+  EXPECT_NEAR(task.distance(), 200.0 - 34.64101615137754, 1e-9);
+  task.place({}, {60.0, 200.0});  // to the left, out of view
+  EXPECT_EQ(task.observe(), (std::vector<double>{0.0, 0.0, -1.0}));
+  task.place({}, {130.0, 0.0});  // 70 px: one step ends the trial
+  task.step(std::vector<double>{0.0, -1.0, 1.0});
+  EXPECT_EQ(task.trials_completed(), 1u);
+}
+
+TEST(Fetch, PerfectPolicySolvesAndUselessOnesDoNot) {
+  FetchTask task;
+  for (std::uint64_t seed : {0u, 1u, 77u}) {
+    task.reset(seed);
+    EXPECT_TRUE(task.solved(fetch_perfect(task))) << seed;
+  }
+  EXPECT_FALSE(task.solved(constant({0.0, 0.0, 0.0})));
+  EXPECT_FALSE(task.solved(constant({0.0, 1.0, -1.0})));  // backward
+  EXPECT_FALSE(task.solved(constant({1.0, 1.0, 1.0})));   // spinning
+}
+
+// --- draw-square --------------------------------------------------------------------------------
+
+const Scripted kSquarePerfect([](std::span<const double> s) {
+  return std::vector<double>{-s[1], s[0]};  // the next corner, counter-clockwise
+});
+
+TEST(DrawSquare, WaypointsAreTheSquaresCornersWithThePenDown) {
+  DrawSquareTask task;
+  const ThingThreeConfig c;
+  for (std::size_t i = 0; i < DrawSquareTask::kWaypoints; ++i) {
+    const ArmPoints p = forward_kinematics(c, task.waypoint_joints(i));
+    const Vec2 corner = DrawSquareTask::corner(i);
+    EXPECT_NEAR(p.tool.x, 170.0 + 40.0 * corner.x, 1e-9);
+    EXPECT_NEAR(p.tool.y, 40.0 * corner.y, 1e-9);
+    EXPECT_NEAR(p.tool.z, 0.0, 1e-9);
+  }
+  EXPECT_EQ(DrawSquareTask::nearest_waypoint({0.9, -0.1}), 1u);
+  EXPECT_EQ(DrawSquareTask::nearest_waypoint({-0.2, 0.3}), 3u);
+}
+
+TEST(DrawSquare, RewardsEachCorrectEdgeAndCountsSquares) {
+  DrawSquareTask task;
+  task.reset(2);
+  task.place(0);
+  EXPECT_EQ(task.step(std::vector<double>{0.8, -0.9}), 1.0);  // 0 -> 1
+  EXPECT_EQ(task.waypoint(), 1u);
+  EXPECT_EQ(task.step(std::vector<double>{-1.0, 1.0}), -1.0);  // 1 -> 3, a diagonal
+  EXPECT_EQ(task.step(std::vector<double>{-1.0, 1.0}), -1.0);  // staying put
+  EXPECT_EQ(task.observe(), (std::vector<double>{-1.0, 1.0}));
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(task.step(kSquarePerfect.best_action(task.observe())), 1.0);
+  EXPECT_EQ(task.trials_completed(), 1u);
+  EXPECT_EQ(task.robot().joints(), task.waypoint_joints(3));
+}
+
+TEST(DrawSquare, PerfectPolicySolvesAndUselessOnesDoNot) {
+  DrawSquareTask task;
+  task.reset(0);
+  EXPECT_TRUE(task.solved(kSquarePerfect));
+  EXPECT_FALSE(task.solved(constant({0.0, 0.0})));
+  EXPECT_FALSE(task.solved(Scripted([](std::span<const double> s) {
+    return std::vector<double>{s[1], -s[0]};  // clockwise
+  })));
+  // Three corners right, one wrong.
+  EXPECT_FALSE(task.solved(Scripted([](std::span<const double> s) {
+    return s[0] > 0 && s[1] > 0 ? std::vector<double>{1.0, 1.0} : std::vector<double>{-s[1], s[0]};
+  })));
+}
+
+// --- ping-pong ----------------------------------------------------------------------------------
+
+// Turns toward the sonar that sees the ball until both do, and moves the elbow to where the
+// measured range says the ball hangs (a table of range against elbow, for the stance).
+Scripted pong_perfect(const PingPongTask& task) {
+  return Scripted([&task](std::span<const double> s) {
+    const ThingThreeConfig& c = task.robot().config();
+    const bool left = s[0] < 1.0, right = s[1] < 1.0;
+    double yaw = 0.0;
+    if (left && !right) yaw = 0.4;
+    if (right && !left) yaw = -0.4;
+    double elbow = 0.0;
+    if (left || right) {
+      const double range = std::min(s[0], s[1]) * c.sonar_max_range;
+      double lo = -1.6, hi = 0.0;  // range grows with the elbow: bisect for the ball's elbow
+      for (int i = 0; i < 40; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        const Vec3 p = forward_kinematics(c, PingPongTask::stance(0.0, mid)).tool;
+        const double r = norm(p - Vec3{0.0, 0.0, c.sonar_height}) - 20.0;
+        (r < range ? lo : hi) = mid;
+      }
+      const double current = s[2] * 0.8 - 0.8;
+      elbow = std::clamp((lo - current) / 0.15, -1.0, 1.0);
+      if (std::abs(elbow) < 0.1) elbow = 0.0;
+    }
+    return std::vector<double>{yaw, elbow};
+  });
+}
+
+TEST(PingPong, StateAndReward) {
+  PingPongTask task;
+  task.reset(1);
+  const Vec3 ball = forward_kinematics({}, PingPongTask::stance(0.0, -0.4)).tool;
+  task.place(0.0, -0.8, ball);
+  const std::vector<double> s = task.observe();
+  EXPECT_NEAR(s[2], 0.0, 0.05);  // elbow at home, with noise
+  EXPECT_LT(s[0], 1.0);          // straight ahead: both sonars see it
+  EXPECT_LT(s[1], 1.0);
+  const double before = task.distance();
+  const double reward = task.step(std::vector<double>{0.0, 1.0});  // the elbow toward it
+  EXPECT_GT(reward, 0.0);
+  EXPECT_NEAR(reward, (before - task.distance()) / 45.0, 1e-12);
+  task.place(0.0, -0.8, forward_kinematics({}, PingPongTask::stance(1.5, -0.8)).tool);
+  EXPECT_EQ(task.observe()[0], 1.0);  // far to the left: neither sees it
+  EXPECT_EQ(task.observe()[1], 1.0);
+}
+
+TEST(PingPong, PerfectPolicySolvesAndUselessOnesDoNot) {
+  PingPongTask task;
+  for (std::uint64_t seed : {0u, 1u, 77u}) {
+    task.reset(seed);
+    EXPECT_TRUE(task.solved(pong_perfect(task))) << seed;
+  }
+  EXPECT_FALSE(task.solved(constant({0.0, 0.0})));
+  EXPECT_FALSE(task.solved(constant({1.0, 1.0})));
+  EXPECT_FALSE(task.solved(constant({0.0, 1.0})));  // the elbow alone
+}
+
+}  // namespace
+}  // namespace fido::sim
