@@ -20,6 +20,7 @@ struct PairAccumulator {
   LearnerSpec spec;
   std::vector<std::optional<std::size_t>> iterations;  // by run index
   LatencyStats action, train;
+  std::vector<std::optional<std::size_t>> pretraining;  // by run index; empty without pretraining
 };
 
 // Work item w is run (w % runs) of pair (w / runs).
@@ -65,6 +66,10 @@ class BenchWorkers {
 
     std::lock_guard lock(mutex_);
     pair.iterations[run_index] = result.iterations;
+    if (result.pretrained) {
+      pair.pretraining.resize(config_.runs);
+      pair.pretraining[run_index] = result.pretraining_iterations;
+    }
     pair.action.merge(result.action);
     pair.train.merge(result.train);
     ++done_;
@@ -101,6 +106,13 @@ void BenchConfig::validate() const {
   if (!make_task) throw std::invalid_argument("BenchConfig: make_task is not set");
 }
 
+const sim::TaskSpec* BenchResult::spec(std::string_view task) const {
+  for (std::size_t i = 0; i < tasks.size() && i < specs.size(); ++i) {
+    if (tasks[i] == task) return &specs[i];
+  }
+  return nullptr;
+}
+
 const PairSummary* BenchResult::find(std::string_view task, std::string_view learner) const {
   for (const auto& summary : results) {
     if (summary.task == task && summary.learner == learner) return &summary;
@@ -132,24 +144,28 @@ PairSummary summarize(std::string task, const LearnerSpec& spec,
 
 BenchResult run_bench(const BenchConfig& config, const ProgressCallback& progress) {
   config.validate();
-  std::vector<PairAccumulator> pairs;
-  for (const auto& task : config.tasks) {
-    for (const auto& spec : config.learners) {
-      pairs.push_back({task, spec, std::vector<std::optional<std::size_t>>(config.runs), {}, {}});
-    }
-  }
-  BenchWorkers(config, pairs, progress).run();
-
   BenchResult result;
   result.base_seed = config.base_seed;
   result.runs = config.runs;
   result.cap = config.cap;
   result.tasks = config.tasks;
   result.learners = config.learners;
+  std::vector<PairAccumulator> pairs;
+  for (const auto& task : config.tasks) {
+    const std::unique_ptr<sim::Task> instance = config.make_task(task);
+    if (!instance) throw std::runtime_error("run_bench: make_task returned no task for " + task);
+    result.specs.push_back(instance->spec());
+    for (const auto& spec : config.learners) {
+      pairs.push_back({task, spec, std::vector<std::optional<std::size_t>>(config.runs), {}, {}, {}});
+    }
+  }
+  BenchWorkers(config, pairs, progress).run();
+
   for (auto& pair : pairs) {
     result.results.push_back(summarize(std::move(pair.task), pair.spec,
                                        std::move(pair.iterations), config.cap, pair.action,
                                        pair.train));
+    result.results.back().pretraining_iterations = std::move(pair.pretraining);
   }
   return result;
 }

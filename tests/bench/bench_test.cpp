@@ -102,6 +102,27 @@ TEST(RunBench, ReportsProgressForEveryRun) {
   EXPECT_EQ(last_total, 40u);
 }
 
+TEST(RunBench, KeepsEachTasksSpecAndThePretrainingOfThoseThatHaveOne) {
+  BenchConfig c = fake_config(2);
+  c.tasks = {"scripted", "pretrained"};
+  c.learners = {{LearnerKind::fido}};
+  c.runs = 5;
+  const BenchResult r = run_bench(c);
+  ASSERT_EQ(r.specs.size(), 2u);
+  EXPECT_EQ(r.specs[1].name, "pretrained");
+  ASSERT_NE(r.spec("scripted"), nullptr);
+  EXPECT_EQ(r.spec("nosuch"), nullptr);
+  const PairSummary* plain = r.find("scripted", "fido");
+  const PairSummary* pretrained = r.find("pretrained", "fido");
+  ASSERT_NE(pretrained, nullptr);
+  EXPECT_TRUE(plain->pretraining_iterations.empty());
+  ASSERT_EQ(pretrained->pretraining_iterations.size(), 5u);
+  for (const auto& it : pretrained->pretraining_iterations) {
+    EXPECT_EQ(it, std::optional<std::size_t>(4));  // make_fake_task's PretrainedTask(4, 3)
+  }
+  EXPECT_EQ(pretrained->median_iterations, std::optional<std::size_t>(3));
+}
+
 TEST(RunBench, ATaskErrorStopsTheBenchAndIsRethrown) {
   BenchConfig c = fake_config(2);
   std::atomic<int> made{0};
@@ -136,7 +157,7 @@ TEST(Learners, NamesAreStable) {
 }
 
 TEST(Learners, EachAblationSwitchesOffOneMechanism) {
-  const fido::sim::TaskSpec spec{"t", 3, {-1.0, 0.0}, {1.0, 2.0}};
+  const fido::sim::TaskSpec spec{"t", 3, {-1.0, 0.0}, {1.0, 2.0}, 1, {}};
   const fido::ControlSystemConfig base = fido_config(spec, Ablation::none, 9);
   EXPECT_EQ(base.state_dims, 3u);
   EXPECT_EQ(base.action_min, spec.action_min);
@@ -157,7 +178,7 @@ TEST(Learners, EachAblationSwitchesOffOneMechanism) {
 }
 
 TEST(Learners, DiscreteUsesAFiveLevelGrid) {
-  const fido::sim::TaskSpec spec{"t", 2, {-1.0, 0.0}, {1.0, 2.0}};
+  const fido::sim::TaskSpec spec{"t", 2, {-1.0, 0.0}, {1.0, 2.0}, 1, {}};
   const auto c = discrete_config(spec, 4);
   EXPECT_EQ(c.actions.size(), 25u);
   EXPECT_EQ(c.state_dims, 2u);

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstddef>
+#include <stdexcept>
+#include <vector>
 
 #include "bench/fake_tasks.h"
 #include "fido/bench/latency_stats.h"
@@ -88,6 +90,96 @@ TEST(RunOne, TheSolvedPredicateIsNotTimed) {
   // If solved() (3 ms each) were counted in either figure, its mean would exceed 3 ms.
   EXPECT_LT(result.train.mean_us(), 1500.0);
   EXPECT_LT(result.action.mean_us(), 1500.0);
+}
+
+// Rewards each step with its own number (1, 2, ...), so a test can see which step's reward the
+// learner got; never solved.
+class NumberedTask final : public fido::sim::Task {
+ public:
+  explicit NumberedTask(std::size_t actions_per_reward) {
+    spec_.name = "numbered";
+    spec_.state_dims = 1;
+    spec_.action_min = {0.0};
+    spec_.action_max = {1.0};
+    spec_.actions_per_reward = actions_per_reward;
+  }
+  const fido::sim::TaskSpec& spec() const override { return spec_; }
+  void reset(std::uint64_t) override { steps_ = 0; }
+  std::vector<double> observe() const override { return {static_cast<double>(steps_)}; }
+  double step(std::span<const double>) override { return static_cast<double>(++steps_); }
+  bool solved(const fido::Learner&) const override { return false; }
+  std::uint64_t trials_completed() const override { return 0; }
+
+ private:
+  fido::sim::TaskSpec spec_;
+  std::size_t steps_ = 0;
+};
+
+TEST(RunOne, ActionsPerRewardTakesKActionsAndRewardsTheLast) {
+  NumberedTask task(4);
+  RecordingLearner learner;
+  const auto result = run_one(task, learner, 3, 1);
+  EXPECT_EQ(learner.calls.size(), 15u);  // 3 × (4 choices, 1 reward)
+  for (std::size_t i = 0; i < learner.calls.size(); ++i) {
+    EXPECT_EQ(learner.calls[i], i % 5 == 4 ? "reward" : "choose") << i;
+  }
+  // The rewards are those of steps 4, 8 and 12, each with the state after its step.
+  EXPECT_EQ(learner.rewards, (std::vector<double>{4.0, 8.0, 12.0}));
+  ASSERT_EQ(learner.rewarded_states.size(), 3u);
+  EXPECT_EQ(learner.rewarded_states[1][0], 8.0);
+  EXPECT_EQ(learner.chosen_states[5][0], 5.0);  // each choice sees the state its step left
+  EXPECT_EQ(result.iterations_run, 3u);
+  EXPECT_EQ(result.action.count(), 12u);
+  EXPECT_EQ(result.train.count(), 3u);
+}
+
+TEST(RunOne, ZeroActionsPerRewardIsRefused) {
+  NumberedTask task(0);
+  RecordingLearner learner;
+  EXPECT_THROW(run_one(task, learner, 3, 1), std::invalid_argument);
+}
+
+TEST(RunOne, ActionsPerRewardCountsRewardIterationsTowardTheSolve) {
+  ScriptedTask task([](std::uint64_t) { return std::size_t{8}; });  // solved from step 8 on
+  task.set_actions_per_reward(4);
+  RecordingLearner learner;
+  const auto result = run_one(task, learner, 100, 1);
+  EXPECT_EQ(result.iterations, std::optional<std::size_t>(2));
+  EXPECT_EQ(task.steps(), 8u);
+}
+
+TEST(RunOne, APretrainedTaskTrainsTheLearnerFirstUncountedAndUntimed) {
+  using fido::bench::testing::PretrainedTask;
+  PretrainedTask task(7, 3);
+  RecordingLearner learner;
+  const auto result = run_one(task, learner, 100, 5);
+  EXPECT_TRUE(result.pretrained);
+  EXPECT_EQ(result.pretraining_iterations, std::optional<std::size_t>(7));
+  EXPECT_EQ(result.iterations, std::optional<std::size_t>(3));
+  EXPECT_EQ(learner.rewards.size(), 10u);  // the same learner: 7 rewards, then 3
+  EXPECT_EQ(result.action.count(), 3u);
+  EXPECT_EQ(result.train.count(), 3u);
+  EXPECT_EQ(task.counted().resets, 1);
+  EXPECT_EQ(task.counted().seed(), 5u);
+  // The counted phase starts from its own reset: its first choice sees step 0.
+  EXPECT_EQ(learner.chosen_states[7][0], 0.0);
+}
+
+TEST(RunOne, AnUnsolvedPretrainingStillRunsTheCountedPhase) {
+  using fido::bench::testing::PretrainedTask;
+  PretrainedTask task(0, 2);
+  RecordingLearner learner;
+  const auto result = run_one(task, learner, 20, 1);
+  EXPECT_TRUE(result.pretrained);
+  EXPECT_FALSE(result.pretraining_iterations.has_value());
+  EXPECT_EQ(result.iterations, std::optional<std::size_t>(2));
+  EXPECT_EQ(learner.rewards.size(), 22u);
+}
+
+TEST(RunOne, APlainTaskHasNoPretraining) {
+  ScriptedTask task([](std::uint64_t) { return std::size_t{2}; });
+  RecordingLearner learner;
+  EXPECT_FALSE(run_one(task, learner, 20, 1).pretrained);
 }
 
 TEST(LatencyStats, EmptyIsZero) {

@@ -52,6 +52,9 @@ struct PairSummary {
   std::vector<std::optional<std::size_t>> iterations;  // per run, by run index
   std::vector<double> solved_share;  // [i - 1]: share of runs solved by iteration i (i = 1..cap)
   LatencyStats action, train;        // all runs' calls together
+  // Tasks with a pretraining_task() (sim/task.h): per run, the reward iterations the learner took
+  // to solve it first (nullopt: not within the cap). Empty for other tasks.
+  std::vector<std::optional<std::size_t>> pretraining_iterations;
 };
 
 struct BenchResult {
@@ -59,11 +62,14 @@ struct BenchResult {
   std::size_t runs = 0;
   std::size_t cap = 0;
   std::vector<std::string> tasks;     // as configured
+  std::vector<sim::TaskSpec> specs;   // each task's spec, in the order of tasks
   std::vector<LearnerSpec> learners;  // as configured
   std::vector<PairSummary> results;   // task-major: for each task, each learner
 
   // nullptr when the pair was not run.
   const PairSummary* find(std::string_view task, std::string_view learner) const;
+  // nullptr when the task was not run.
+  const sim::TaskSpec* spec(std::string_view task) const;
 };
 
 // Called after each finished run with the runs done so far and the total, from worker threads but
