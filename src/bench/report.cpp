@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "fido/bench/learners.h"
+#include "fido/bench/statistics.h"
 
 namespace fido::bench {
 namespace {
@@ -76,6 +77,30 @@ std::string setup_line(const BenchResult& r) {
 
 bool has_learner(const BenchResult& r, const LearnerSpec& spec) {
   return std::find(r.learners.begin(), r.learners.end(), spec) != r.learners.end();
+}
+
+// The paper's table for a task ("Table 4: Thing Two"), or "" when it is one of Table 1's (or the
+// result does not know its spec).
+std::string paper_table_of(const BenchResult& r, std::string_view task) {
+  const sim::TaskSpec* spec = r.spec(task);
+  return spec == nullptr ? std::string() : spec->paper.table;
+}
+
+// The paper's tables among the result's tasks, in task order, each once.
+std::vector<std::string> paper_tables(const BenchResult& r) {
+  std::vector<std::string> tables;
+  for (const auto& task : r.tasks) {
+    const std::string table = paper_table_of(r, task);
+    if (!table.empty() && std::find(tables.begin(), tables.end(), table) == tables.end()) {
+      tables.push_back(table);
+    }
+  }
+  return tables;
+}
+
+std::string format_paper(const std::optional<double>& value, const char* unit) {
+  if (!value) return "-";
+  return printf_string("%g", *value) + unit;
 }
 
 // Three decimals, as the nearest double to the decimal, so that the JSON shows "3.57", not
@@ -152,7 +177,7 @@ std::string learner_table(const BenchResult& result, std::string_view learner) {
   std::vector<Row> rows;
   for (const auto& task : result.tasks) {
     const PairSummary* s = result.find(task, learner);
-    if (s == nullptr) continue;
+    if (s == nullptr || !paper_table_of(result, task).empty()) continue;
     rows.push_back({s->task, format_median(s->median_iterations, result.cap),
                     format_time_pair(s->mean_action_us, s->p99_action_us),
                     format_time_pair(s->mean_train_us, s->p99_train_us),
@@ -164,6 +189,48 @@ std::string learner_table(const BenchResult& result, std::string_view learner) {
                       {"Task", "Learning iterations (median)", "Action selection",
                        "Training time per iteration", "Solved", "p90 iterations"},
                       rows);
+}
+
+std::string paper_table(const BenchResult& result, std::string_view table,
+                        std::string_view learner) {
+  std::vector<Row> rows;
+  std::string footer;
+  for (const auto& task : result.tasks) {
+    const PairSummary* s = result.find(task, learner);
+    if (s == nullptr || paper_table_of(result, task) != table) continue;
+    const sim::PaperRow& paper = result.spec(task)->paper;
+    rows.push_back({s->task, paper.task.empty() ? "-" : paper.task,
+                    format_median(s->median_iterations, result.cap),
+                    format_paper(paper.iterations, ""),
+                    format_time_pair(s->mean_action_us, s->p99_action_us),
+                    format_paper(paper.action_ms, " ms"),
+                    format_time_pair(s->mean_train_us, s->p99_train_us),
+                    format_paper(paper.training_ms, " ms"),
+                    std::to_string(s->solved) + "/" + std::to_string(s->runs),
+                    format_median(s->p90_iterations, result.cap)});
+    const std::string pretraining = pretraining_text(*s, result.cap);
+    if (!pretraining.empty()) footer += (footer.empty() ? "" : "\n") + pretraining;
+  }
+  if (rows.empty()) return "";
+  return render_table(std::string(table) + " tasks: " + std::string(learner) + " (" +
+                          setup_line(result) + ")",
+                      {"Task", "Paper's task", "Learning iterations (median)", "Paper",
+                       "Action selection", "Paper", "Training time per iteration", "Paper",
+                       "Solved", "p90 iterations"},
+                      rows,
+                      footer.empty() ? "Paper: Fido's figures in the paper (25 trials by hand)."
+                                     : footer +
+                                           "\nPaper: Fido's figures in the paper (25 trials by "
+                                           "hand).");
+}
+
+std::string pretraining_text(const PairSummary& s, std::size_t cap) {
+  if (s.pretraining_iterations.empty()) return "";
+  return s.task + ": first trained on its pretraining task, which it solved in " +
+         std::to_string(solved_count(s.pretraining_iterations)) + "/" +
+         std::to_string(s.pretraining_iterations.size()) + " runs (median " +
+         format_median(iteration_quantile(s.pretraining_iterations, 0.5), cap) +
+         " rewards, not counted).";
 }
 
 std::string comparison_table(const BenchResult& result) {
@@ -230,7 +297,11 @@ std::string report_text(const BenchResult& result) {
     out += part;
   };
   for (const auto& spec : result.learners) {
-    if (spec.ablation == Ablation::none) add(learner_table(result, learner_name(spec)));
+    if (spec.ablation != Ablation::none) continue;
+    add(learner_table(result, learner_name(spec)));
+    for (const auto& table : paper_tables(result)) {
+      add(paper_table(result, table, learner_name(spec)));
+    }
   }
   add(comparison_table(result));
   add(ablation_table(result));
@@ -261,6 +332,11 @@ std::string bench_json(const BenchResult& result, int indent) {
     j["ablation"] = s.spec.ablation == Ablation::none
                         ? nlohmann::ordered_json(nullptr)
                         : nlohmann::ordered_json(std::string(ablation_name(s.spec.ablation)));
+    if (!s.pretraining_iterations.empty()) {
+      j["pretraining"] = {
+          {"solved", solved_count(s.pretraining_iterations)},
+          {"median_iterations", optional_json(iteration_quantile(s.pretraining_iterations, 0.5))}};
+    }
     results.push_back(std::move(j));
   }
   doc["results"] = std::move(results);

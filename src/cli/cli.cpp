@@ -25,6 +25,7 @@ namespace {
 // The `bench` subcommand's options as typed; numbers are parsed by parse_count() so that "-5"
 // or "3x" are refused rather than wrapped around.
 struct BenchOptions {
+  std::string suite;  // empty: the registry's first suite
   std::vector<std::string> tasks;
   std::string learner = "both";
   std::string runs = "400";
@@ -60,12 +61,30 @@ std::string join(const std::vector<std::string>& items, std::string_view separat
   return out;
 }
 
-// "all" (anywhere) means every task; otherwise the names in order, without repeats.
+std::vector<std::string> suite_names(const TaskRegistry& registry) {
+  std::vector<std::string> names;
+  for (const auto& suite : registry.suites) names.push_back(suite.name);
+  return names;
+}
+
+// The tasks of --suite: one suite by name, or "all" of them; every task when the registry has no
+// suites. An empty name is the first suite.
+std::vector<std::string> suite_tasks(const std::string& name, const TaskRegistry& registry) {
+  if (registry.suites.empty() || name == "all") return registry.names;
+  for (const auto& suite : registry.suites) {
+    if (suite.name == name || name.empty()) return suite.tasks;
+  }
+  throw UsageError("--suite: unknown suite '" + name + "' (valid: " +
+                   join(suite_names(registry), ", ") + ", all)");
+}
+
+// No --task, or "all" anywhere in it, means every task of the suite; otherwise the names in
+// order, without repeats, from any suite.
 std::vector<std::string> resolve_tasks(const std::vector<std::string>& requested,
-                                       const TaskRegistry& registry) {
+                                       const std::string& suite, const TaskRegistry& registry) {
   if (requested.empty() ||
       std::find(requested.begin(), requested.end(), "all") != requested.end()) {
-    return registry.names;
+    return suite_tasks(suite, registry);
   }
   std::vector<std::string> tasks;
   for (const auto& name : requested) {
@@ -111,7 +130,7 @@ void write_file(const std::string& file, const std::string& text) {
 bench::BenchConfig make_config(const BenchOptions& options, const CLI::Option& runs_option,
                                const TaskRegistry& registry, const Environment& env) {
   bench::BenchConfig config;
-  config.tasks = resolve_tasks(options.tasks, registry);
+  config.tasks = resolve_tasks(options.tasks, options.suite, registry);
   config.learners = resolve_learners(options);
   config.runs = parse_count("--runs", options.runs, 1);
   if (options.quick && runs_option.count() == 0) config.runs = kQuickRuns;
@@ -176,9 +195,21 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
   BenchOptions options;
   CLI::App* bench_app = app.add_subcommand(
       "bench", "Run the benchmark of BENCHMARK.md: every task x learner, many seeded runs.");
+  const std::vector<std::string> suites = suite_names(registry);
+  if (!suites.empty()) {
+    std::string suite_help = "Which suite of tasks to run: ";
+    for (const auto& suite : registry.suites) {
+      suite_help += suite.name + " (" + join(suite.tasks, ", ") + "); ";
+    }
+    std::vector<std::string> choices = suites;
+    choices.push_back("all");
+    bench_app->add_option("--suite", options.suite, suite_help + "or all. Default: " + suites[0])
+        ->check(CLI::IsMember(choices))
+        ->type_name("NAME");
+  }
   bench_app->add_option("--task", options.tasks,
-                        "Task to run; repeat it or give a comma list. Default: all (" +
-                            join(registry.names, ", ") + ")")
+                        "Task to run, of any suite; repeat it or give a comma list. Default: "
+                        "every task of the suite; 'all': the same")
       ->delimiter(',')
       ->type_name("NAME");
   bench_app->add_option("--learner", options.learner, "Which learners to run")
@@ -216,7 +247,11 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
       ->check(CLI::IsMember({"sim"}))
       ->capture_default_str();
   serve_app->add_option("--task", serve.task,
-                        "The simulator's task (" + join(registry.names, ", ") + ")")
+                        "The simulator's task (" +
+                            join(registry.suites.empty() ? registry.names
+                                                         : registry.suites.front().tasks,
+                                 ", ") +
+                            ")")
       ->type_name("NAME")
       ->capture_default_str();
   serve_app->add_option("--host", serve.host, "Address to listen on; 0.0.0.0 for every interface")

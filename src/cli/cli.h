@@ -1,7 +1,8 @@
 // The `fido` program's command line, as a function the tests can call in-process.
 //
-//   fido bench [--task NAME...] [--learner fido|discrete|both] [--runs N] [--seed S] [--cap N]
-//              [--jobs N] [--json FILE] [--plot FILE.svg] [--quick] [--ablate]
+//   fido bench [--suite NAME|all] [--task NAME...] [--learner fido|discrete|both] [--runs N]
+//              [--seed S] [--cap N] [--jobs N] [--json FILE] [--plot FILE.svg] [--quick]
+//              [--ablate]
 //   fido serve [--task NAME] [--host H] [--port P] [--token T] [--model FILE] [--autosave N]
 //              [--rate HZ] [--actions-per-reward K] [--autoreward] [--mode M] [--seed S] [--no-qr]
 #pragma once
@@ -29,11 +30,13 @@ inline constexpr int kExitUsage = 2;    // bad command line: one line on the err
 // about 17 s, leaving room for slower learners. Change it here when the tasks' cost changes.
 inline constexpr std::size_t kQuickRuns = 100;
 
-// The tasks the program can run: their names ("all" means every one, in this order) and a
-// factory that is safe to call from several threads at once.
+// The tasks the program can run: their names, a factory that is safe to call from several
+// threads at once, and the suites --suite chooses from.
 struct TaskRegistry {
-  std::vector<std::string> names;
+  std::vector<std::string> names;  // every task --task accepts
   bench::TaskFactory make_task;
+  // Named sets of tasks, in order; the first is the default suite. Empty: one suite of all names.
+  std::vector<sim::TaskSuite> suites;
 };
 
 struct Environment {

@@ -10,8 +10,8 @@
 
 int main(int argc, char** argv) {
   const fido::cli::TaskRegistry tasks{
-      fido::sim::task_names(),
-      [](std::string_view name) { return fido::sim::make_task(name); }};
+      fido::sim::task_names(), [](std::string_view name) { return fido::sim::make_task(name); },
+      fido::sim::task_suites()};
 #if defined(FIDO_HAVE_SERVE)
   const auto serve = fido::cli::run_serve;
 #else

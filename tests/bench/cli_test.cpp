@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bench/fake_tasks.h"
@@ -25,13 +26,13 @@ struct Outcome {
   std::string out, err;
 };
 
-Outcome run_cli(std::vector<std::string> args) {
+Outcome run_cli(std::vector<std::string> args, std::vector<fido::sim::TaskSuite> suites = {}) {
   args.insert(args.begin(), "fido");
   std::vector<const char*> argv;
   for (const auto& a : args) argv.push_back(a.c_str());
   std::ostringstream out, err;
   const fido::cli::TaskRegistry tasks{fido::bench::testing::fake_task_names(),
-                                      fido::bench::testing::make_fake_task};
+                                      fido::bench::testing::make_fake_task, std::move(suites)};
   const fido::cli::Environment env{out, err, false, 2, {}};
   Outcome o;
   o.code = fido::cli::run(static_cast<int>(argv.size()), argv.data(), tasks, env);
@@ -145,6 +146,43 @@ TEST(Cli, AblateAddsOneFidoRunSetPerAblation) {
   const auto doc = nlohmann::json::parse(read_file(json));
   EXPECT_EQ(doc.at("results").size(), 2u * 6u);  // 2 tasks × (fido + 5 ablations)
   fs::remove_all(dir);
+}
+
+// Two one-task suites over the fake tasks.
+const std::vector<fido::sim::TaskSuite> kSuites = {{"first", {"copy"}}, {"second", {"scripted"}}};
+
+std::vector<std::string> tasks_run(const std::vector<std::string>& args) {
+  const fs::path dir = temp_dir();
+  std::vector<std::string> all = args;
+  for (const char* a : {"--learner", "fido", "--runs", "2", "--cap", "3", "--json"}) all.push_back(a);
+  all.push_back((dir / "s.json").string());
+  const Outcome o = run_cli(all, kSuites);
+  EXPECT_EQ(o.code, 0) << o.err;
+  std::vector<std::string> tasks;
+  if (o.code == 0) {
+    const auto doc = nlohmann::json::parse(read_file(dir / "s.json"));
+    for (const auto& r : doc.at("results")) {
+      tasks.push_back(r.at("task"));
+    }
+  }
+  fs::remove_all(dir);
+  return tasks;
+}
+
+TEST(Cli, SuiteChoosesTheTasksAndTheFirstIsTheDefault) {
+  using Names = std::vector<std::string>;
+  EXPECT_EQ(tasks_run({"bench"}), Names{"copy"});
+  EXPECT_EQ(tasks_run({"bench", "--suite", "second"}), Names{"scripted"});
+  EXPECT_EQ(tasks_run({"bench", "--suite", "all"}), (Names{"copy", "scripted"}));
+  EXPECT_EQ(tasks_run({"bench", "--suite", "second", "--task", "all"}), Names{"scripted"});
+  // --task takes a task of any suite.
+  EXPECT_EQ(tasks_run({"bench", "--task", "scripted"}), Names{"scripted"});
+  const Outcome bad = run_cli({"bench", "--suite", "third"}, kSuites);
+  EXPECT_EQ(bad.code, fido::cli::kExitUsage);
+  EXPECT_TRUE(is_one_line(bad.err)) << bad.err;
+  const Outcome help = run_cli({"bench", "--help"}, kSuites);
+  EXPECT_NE(help.out.find("--suite"), std::string::npos);
+  EXPECT_NE(help.out.find("second (scripted)"), std::string::npos);
 }
 
 #if defined(__unix__) || defined(__APPLE__)

@@ -10,7 +10,7 @@
 
 int main(int argc, char** argv) {
   const fido::cli::TaskRegistry tasks{fido::bench::testing::fake_task_names(),
-                                      fido::bench::testing::make_fake_task};
+                                      fido::bench::testing::make_fake_task, {}};
   const fido::cli::Environment env{std::cout, std::cerr, isatty(fileno(stderr)) != 0, 2, {}};
   return fido::cli::run(argc, argv, tasks, env);
 }

@@ -12,6 +12,15 @@ TEST(FidoProgram, BadOptionsExitTwoWithOneLineAndHelpWorks) {
 TEST(FidoProgram, ListsTheRealTasksInTheUnknownTaskMessage) {
   const auto o = fido::cli::testing::run_process(FIDO_CLI_PATH, "bench --task nosuchtask");
   EXPECT_NE(o.err.find("flash"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("ping-pong"), std::string::npos) << o.err;
+}
+
+TEST(FidoProgram, KnowsBothSuites) {
+  const auto help = fido::cli::testing::run_process(FIDO_CLI_PATH, "bench --help");
+  EXPECT_NE(help.out.find("simulated (flash"), std::string::npos) << help.out;
+  EXPECT_NE(help.out.find("hardware (stay-still"), std::string::npos) << help.out;
+  const auto bad = fido::cli::testing::run_process(FIDO_CLI_PATH, "bench --suite robots");
+  EXPECT_EQ(bad.code, 2);
 }
 
 }  // namespace

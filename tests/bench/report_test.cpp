@@ -43,6 +43,61 @@ BenchResult sample_result() {
   return r;
 }
 
+// Two hardware tasks of one paper table beside a simulated one; one with pretraining.
+BenchResult hardware_result() {
+  LatencyStats action, train;
+  action.add(2.0);
+  train.add(400.0);
+  BenchResult r;
+  r.runs = 3;
+  r.cap = 500;
+  r.tasks = {"flash", "line-following", "limping"};
+  r.specs.resize(3);
+  r.specs[0].name = "flash";
+  r.specs[1].name = "line-following";
+  r.specs[1].paper = {"Table 4: Thing Two", "Line Following", 15.0, 21.0, 398.0};
+  r.specs[2].name = "limping";
+  r.specs[2].paper = {"Table 4: Thing Two", "Limping Line Following", 6.0, 20.0, 464.0};
+  const LearnerSpec fido{LearnerKind::fido};
+  r.learners = {fido};
+  r.results.push_back(summarize("flash", fido, Runs{3, 4, 5}, 500, action, train));
+  r.results.push_back(summarize("line-following", fido, Runs{20, 30, kUnsolved}, 500, action, train));
+  r.results.push_back(summarize("limping", fido, Runs{7, 9, 11}, 500, action, train));
+  r.results.back().pretraining_iterations = Runs{12, kUnsolved, 30};
+  return r;
+}
+
+TEST(Tables, HardwareTasksGetThePapersTableBesideOurs) {
+  const BenchResult r = hardware_result();
+  const std::string table = paper_table(r, "Table 4: Thing Two", "fido");
+  EXPECT_NE(table.find("Table 4: Thing Two tasks: fido"), std::string::npos);
+  EXPECT_NE(table.find("Limping Line Following"), std::string::npos);
+  EXPECT_NE(table.find("398 ms"), std::string::npos);  // the paper's training time
+  EXPECT_NE(table.find("21 ms"), std::string::npos);
+  EXPECT_NE(table.find("2/3"), std::string::npos);     // line-following solved
+  EXPECT_EQ(table.find("flash"), std::string::npos);
+  EXPECT_NE(table.find("limping: first trained on its pretraining task, which it solved in 2/3 "
+                       "runs (median 30 rewards, not counted)."),
+            std::string::npos);
+  // Table 1 keeps the simulated task only.
+  const std::string table1 = learner_table(r, "fido");
+  EXPECT_NE(table1.find("flash"), std::string::npos);
+  EXPECT_EQ(table1.find("line-following"), std::string::npos);
+  EXPECT_EQ(paper_table(r, "Table 5: Thing Three", "fido"), "");
+  const std::string text = report_text(r);
+  EXPECT_NE(text.find("Table 1: fido"), std::string::npos);
+  EXPECT_NE(text.find("Table 4: Thing Two tasks: fido"), std::string::npos);
+}
+
+TEST(Json, PretrainingIsReportedOnlyWhereThereIsSome) {
+  const auto doc = nlohmann::json::parse(bench_json(hardware_result()));
+  const auto& results = doc.at("results");
+  EXPECT_FALSE(results[1].contains("pretraining"));
+  ASSERT_TRUE(results[2].contains("pretraining"));
+  EXPECT_EQ(results[2].at("pretraining").at("solved"), 2);
+  EXPECT_EQ(results[2].at("pretraining").at("median_iterations"), 30);
+}
+
 TEST(Format, UndefinedMedianIsShownAsAboveTheCap) {
   EXPECT_EQ(format_median(12, 500), "12");
   EXPECT_EQ(format_median(std::nullopt, 500), "> 500");
