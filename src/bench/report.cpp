@@ -347,9 +347,16 @@ std::string bench_json(const BenchResult& result, int indent) {
 }
 
 std::string learning_curves_svg(const BenchResult& result) {
-  constexpr double kWidth = 900;
-  constexpr double kLeft = 70, kRight = 250, kTop = 40, kBottom = 60;
-  constexpr double kPlotW = kWidth - kLeft - kRight, kPlotH = 420;
+  constexpr double kLeft = 70, kTop = 40, kBottom = 60;
+  constexpr double kPlotW = 580, kPlotH = 420;
+  // The legend is as wide as its longest entry needs (about 7 px per character at 12 px), and at
+  // least 250 px.
+  std::size_t longest = 0;
+  for (const auto& s : result.results) {
+    longest = std::max(longest, display_width(s.task + " / " + s.learner));
+  }
+  const double legend_width = std::max(250.0, 60.0 + 7.0 * static_cast<double>(longest));
+  const double width = kLeft + kPlotW + legend_width;
   constexpr double kLegendRow = 18;  // px per legend entry; a long legend makes the image taller
   const double height = std::max(kTop + kPlotH + kBottom,
                                   kTop + 20 + kLegendRow * static_cast<double>(result.results.size()));
@@ -364,8 +371,8 @@ std::string learning_curves_svg(const BenchResult& result) {
 
   std::ostringstream svg;
   svg << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << kWidth << "\" height=\""
-      << height << "\" viewBox=\"0 0 " << kWidth << ' ' << height
+      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\""
+      << height << "\" viewBox=\"0 0 " << width << ' ' << height
       << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
       << "<text x=\"" << kLeft + kPlotW / 2 << "\" y=\"22\" text-anchor=\"middle\" "

@@ -202,4 +202,14 @@ TEST(Svg, HasAxesALinePerPairAndALegend) {
   EXPECT_EQ(svg.find("nan"), std::string::npos);
 }
 
+TEST(Svg, TheLegendWidensForLongNames) {
+  // "flash / fido-no-replay" fits the 250 px legend; "limping-line-following-fresh / discrete"
+  // (39 characters) needs 60 + 7·39 = 333 px.
+  EXPECT_NE(learning_curves_svg(sample_result()).find("width=\"900\""), std::string::npos);
+  BenchResult r = hardware_result();
+  r.results[2].task = "limping-line-following-fresh";
+  r.results[2].learner = "discrete";
+  EXPECT_NE(learning_curves_svg(r).find("width=\"983\""), std::string::npos);
+}
+
 }  // namespace
