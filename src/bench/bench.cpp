@@ -156,7 +156,8 @@ BenchResult run_bench(const BenchConfig& config, const ProgressCallback& progres
     if (!instance) throw std::runtime_error("run_bench: make_task returned no task for " + task);
     result.specs.push_back(instance->spec());
     for (const auto& spec : config.learners) {
-      pairs.push_back({task, spec, std::vector<std::optional<std::size_t>>(config.runs), {}, {}, {}});
+      pairs.push_back(
+          {task, spec, std::vector<std::optional<std::size_t>>(config.runs), {}, {}, {}});
     }
   }
   BenchWorkers(config, pairs, progress).run();

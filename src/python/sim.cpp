@@ -26,8 +26,9 @@ The benchmark protocol, in Python:
     learner = fido.ControlSystem(state_dims=task.state_dims, action_min=task.action_min,
                                  action_max=task.action_max, seed=seed)
     for iteration in range(1, cap + 1):
-        action = learner.choose_action(task.observe())
-        reward = task.step(action)      # restarts the trial itself when it ends
+        for _ in range(task.actions_per_reward):
+            action = learner.choose_action(task.observe())
+            reward = task.step(action)  # restarts the trial itself when it ends
         learner.reward(reward, task.observe())
         if task.solved(learner):
             break
@@ -44,6 +45,10 @@ A task is deterministic from its seed. It is not thread-safe.)");
       .def_property_readonly(
           "action_max", [](const sim::Task& t) { return to_numpy(t.spec().action_max); },
           "The action box's upper corner.")
+      .def_property_readonly(
+          "actions_per_reward", [](const sim::Task& t) { return t.spec().actions_per_reward; },
+          "Actions per reward iteration: the protocol rewards only the last of them (4 for "
+          "drive-to-point, else 1).")
       .def_property_readonly("trials_completed", &sim::Task::trials_completed,
                              "Trials completed since reset().")
       .def(

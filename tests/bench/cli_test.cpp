@@ -26,7 +26,8 @@ struct Outcome {
   std::string out, err;
 };
 
-Outcome run_cli(std::vector<std::string> args, std::vector<fido::sim::TaskSuite> suites = {}) {
+Outcome run_cli(std::vector<std::string> args,
+                std::vector<fido::sim::TaskSuite> suites = {}) {
   args.insert(args.begin(), "fido");
   std::vector<const char*> argv;
   for (const auto& a : args) argv.push_back(a.c_str());
@@ -154,7 +155,9 @@ const std::vector<fido::sim::TaskSuite> kSuites = {{"first", {"copy"}}, {"second
 std::vector<std::string> tasks_run(const std::vector<std::string>& args) {
   const fs::path dir = temp_dir();
   std::vector<std::string> all = args;
-  for (const char* a : {"--learner", "fido", "--runs", "2", "--cap", "3", "--json"}) all.push_back(a);
+  for (const char* a : {"--learner", "fido", "--runs", "2", "--cap", "3", "--json"}) {
+    all.push_back(a);
+  }
   all.push_back((dir / "s.json").string());
   const Outcome o = run_cli(all, kSuites);
   EXPECT_EQ(o.code, 0) << o.err;

@@ -60,7 +60,8 @@ class CopyTask final : public sim::Task {
 class ScriptedTask final : public sim::Task {
  public:
   using SolveAt = std::function<std::size_t(std::uint64_t seed)>;
-  explicit ScriptedTask(SolveAt solve_at) : spec_{"scripted", 1, {0.0}, {1.0}, 1, {}}, solve_at_(solve_at) {}
+  explicit ScriptedTask(SolveAt solve_at)
+      : spec_{"scripted", 1, {0.0}, {1.0}, 1, {}}, solve_at_(solve_at) {}
 
   const sim::TaskSpec& spec() const override { return spec_; }
   void reset(std::uint64_t seed) override {

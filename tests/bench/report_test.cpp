@@ -61,7 +61,8 @@ BenchResult hardware_result() {
   const LearnerSpec fido{LearnerKind::fido};
   r.learners = {fido};
   r.results.push_back(summarize("flash", fido, Runs{3, 4, 5}, 500, action, train));
-  r.results.push_back(summarize("line-following", fido, Runs{20, 30, kUnsolved}, 500, action, train));
+  r.results.push_back(
+      summarize("line-following", fido, Runs{20, 30, kUnsolved}, 500, action, train));
   r.results.push_back(summarize("limping", fido, Runs{7, 9, 11}, 500, action, train));
   r.results.back().pretraining_iterations = Runs{12, kUnsolved, 30};
   return r;

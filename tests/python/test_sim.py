@@ -35,6 +35,7 @@ def test_each_task_has_its_spec_and_runs(name):
     assert isinstance(task, fido.sim.Task) and repr(task) == f"<fido.sim.Task '{name}'>"
     dims, lo, hi = SPECS[name]
     assert (task.name, task.state_dims) == (name, dims)
+    assert task.actions_per_reward == (4 if name == "drive-to-point" else 1)
     np.testing.assert_array_equal(task.action_min, lo)
     np.testing.assert_array_equal(task.action_max, hi)
     task.reset(3)

@@ -165,8 +165,10 @@ TEST(DriveStraight, RewardWeighsProgressAgainstSlipAndTurn) {
   EXPECT_NEAR(DriveStraightTask::straightness_reward({}, {{17.32050807568877, -5.0}, 0.01}),
               (17.32050807568877 - 5.0) / 34.64101615137754 - 0.2, 1e-12);
   // In the frame of the step's start: facing +y, moving +y is forward.
-  EXPECT_NEAR(DriveStraightTask::straightness_reward({{}, kPi / 2}, {{0.0, 34.64101615137754}, kPi / 2}),
-              1.0, 1e-12);
+  const Pose facing_y{{}, kPi / 2};
+  EXPECT_NEAR(
+      DriveStraightTask::straightness_reward(facing_y, {{0.0, 34.64101615137754}, kPi / 2}), 1.0,
+      1e-12);
   EXPECT_EQ(DriveStraightTask::straightness_reward({}, {{}, 0.5}), -1.0);  // spinning
 }
 

@@ -18,7 +18,7 @@ struct ThingOneConfig {
   double max_speed = 30.0;   // px/step of a wheel driven at 1 (30 mm per step)
   double wheelbase = 100.0;  // px between the wheels
   MotorImperfections motors;
-  double light_noise = 0.02;         // std. dev. of the light reading, light units (0 dark, 1 bright)
+  double light_noise = 0.02;         // std. dev. of the light reading, light units (0 to 1)
   double gyro_noise = 0.005;         // std. dev. of the yaw rate, rad/step
   double acceleration_noise = 0.5;   // std. dev. of the forward acceleration, px/step²
   double microphone_noise = 0.02;    // std. dev. of the microphone level

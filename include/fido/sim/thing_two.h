@@ -47,7 +47,8 @@ struct ZxReading {
 
 // What Thing Two's sensors read after a step, noise included.
 struct ThingTwoReading {
-  int line = 0;  // -1: the robot is left of the line, 0: on it, +1: right of it (the line's direction)
+  // -1: the robot is left of the line (seen along the line's direction), 0: on it, +1: right.
+  int line = 0;
   ZxReading zx;
   Rgb colour;
   double yaw_rate = 0.0;  // rad/step over the last step
