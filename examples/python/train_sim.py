@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """Train a learner on one of the simulator's benchmark tasks, through the Python bindings.
 
-The benchmark protocol (BENCHMARK.md): the task's taskmaster rewards every action, and the run
-stops when the learner's greedy policy passes the task's solved predicate.
+The benchmark protocol (BENCHMARK.md): the task's taskmaster rewards every action (or the last of
+each task.actions_per_reward), and the run stops when the learner's greedy policy passes the
+task's solved predicate. A task with a pretraining_task() (limping-line-following) first trains
+the learner on that one, uncounted.
 
     python3 train_sim.py --task drive --runs 5
     python3 train_sim.py --task flash --learner discrete
@@ -25,10 +27,14 @@ def make_learner(kind, task, seed):
 
 def train(task, learner, seed, cap):
     """Reward iterations until the task is solved, or None within `cap`."""
+    first = task.pretraining_task()
+    if first is not None:
+        train(first, learner, seed, cap)
     task.reset(seed)
     for iteration in range(1, cap + 1):
-        action = learner.choose_action(task.observe())
-        reward = task.step(action)
+        for _ in range(task.actions_per_reward):
+            action = learner.choose_action(task.observe())
+            reward = task.step(action)
         learner.reward(reward, task.observe())
         if task.solved(learner):
             return iteration

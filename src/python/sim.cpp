@@ -22,6 +22,7 @@ void bind_sim(py::module_& sim) {
 The benchmark protocol, in Python:
 
     task = fido.sim.make_task("drive")
+    # a task with a pretraining_task() first trains the learner on that one, the same way
     task.reset(seed)
     learner = fido.ControlSystem(state_dims=task.state_dims, action_min=task.action_min,
                                  action_max=task.action_max, seed=seed)
@@ -54,6 +55,10 @@ A task is deterministic from its seed. It is not thread-safe.)");
       .def(
           "reset", [](sim::Task& t, py::handle seed) { t.reset(to_unsigned(seed, "seed")); },
           py::arg("seed"), "Starts a new run; the world's random placements are drawn from `seed`.")
+      .def(
+          "pretraining_task", [](const sim::Task& t) { return t.pretraining_task(); },
+          "The task to train the learner on first (a fresh Task), or None: limping-line-following "
+          "starts from a learner trained on line-following on the same robot.")
       .def(
           "observe", [](const sim::Task& t) { return to_numpy(t.observe()); },
           "The learner's input now: a NumPy array of state_dims values.")

@@ -44,6 +44,14 @@ def test_train_sim_trains_on_drive():
     assert re.search(r"drive, fido: 2/2 solved, median \d+", out), out
 
 
+def test_train_sim_pretrains_the_limping_task_and_rewards_every_4th_action():
+    code, out = run("train_sim.py", "--task", "limping-line-following", "--runs", 1, "--cap", 300)
+    assert code == 0, out
+    assert "limping-line-following, fido: 1/1 solved" in out, out
+    code, out = run("train_sim.py", "--task", "drive-to-point", "--runs", 1, "--cap", 300)
+    assert code == 0, out
+
+
 def test_train_sim_runs_the_discrete_baseline():
     code, out = run("train_sim.py", "--task", "flash", "--learner", "discrete", "--runs", 1, "--cap", 20)
     assert "flash, discrete:" in out and "DiscreteQLearner" in out

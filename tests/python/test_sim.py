@@ -91,6 +91,15 @@ def test_solved_judges_the_greedy_policy_and_changes_nothing():
     assert solved, "flash seed 2 not solved within 150"
 
 
+def test_only_the_limping_task_has_a_pretraining_task():
+    for name in SPECS:
+        first = make_task(name).pretraining_task()
+        if name == "limping-line-following":
+            assert isinstance(first, fido.sim.Task) and first.name == "line-following"
+        else:
+            assert first is None
+
+
 def test_bad_calls_raise():
     with pytest.raises(ValueError, match="drive"):
         make_task("fly")
