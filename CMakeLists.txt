@@ -62,6 +62,7 @@ add_library(fido
   src/nn/trainer.cpp
   src/persist/byte_io.cpp
   src/persist/learner_io.cpp
+  src/persist/load_learner.cpp
   src/persist/model_format.cpp
   $<$<BOOL:${FIDO_WITH_FILESYSTEM}>:src/persist/model_file.cpp>
   src/persist/nn_io.cpp
@@ -73,6 +74,15 @@ add_library(fido
   src/rl/control_system_io.cpp
   src/rl/discrete_q_learner.cpp
   src/rl/discrete_q_learner_io.cpp
+  src/rl/kernel/action_search.cpp
+  src/rl/kernel/combined_kernel.cpp
+  src/rl/kernel/hyperparameter_search.cpp
+  src/rl/kernel/incremental_cholesky.cpp
+  src/rl/kernel/transition_model.cpp
+  src/rl/kernel_memory_bound.cpp
+  src/rl/kernel_q_learner.cpp
+  src/rl/kernel_q_learner_config.cpp
+  src/rl/kernel_q_learner_io.cpp
   src/rl/memory_bound.cpp
   src/rl/replay_memory.cpp
   src/rl/wire_fit_q.cpp

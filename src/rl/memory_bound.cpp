@@ -7,27 +7,10 @@
 #include <vector>
 
 #include "rl/control_system_impl.h"
+#include "rl/heap_tally.h"
 
 namespace fido {
 namespace {
-
-// Every heap block costs its bytes plus the allocator's bookkeeping and rounding. 32 bytes covers
-// glibc (8-byte header, 16-byte granules), newlib-nano (8-byte header and alignment, 8-byte
-// granules) and Eigen's hand-made aligned malloc (up to 16 bytes of offset when the system malloc
-// is less aligned than Eigen wants).
-constexpr std::size_t kBlockOverhead = 32;
-
-class HeapTally {
- public:
-  void block(std::size_t bytes) {
-    if (bytes > 0) total_ += bytes + kBlockOverhead;
-  }
-  void scalars(std::size_t count) { block(count * sizeof(Scalar)); }
-  std::size_t total() const { return total_; }
-
- private:
-  std::size_t total_ = 0;
-};
 
 // The largest shape the model can take: the architecture search keeps hidden widths and wires
 // within [min, max] once it moves them; they start at the config's initial sizes.

@@ -1,0 +1,155 @@
+// A learner built for few rewards: kernel (Gaussian-process) Q-learning over the joint
+// (state, action) input. It needs far fewer rewards than the paper's design on the benchmark
+// (docs/benchmark.md) at the price of memory that grows with the points it keeps, so it is for
+// robots with a Linux board (a Raspberry Pi Zero and up); fido::ControlSystem stays the learner for
+// microcontrollers.
+//
+// Usage is the same as every fido::Learner:
+//   fido::KernelQLearnerConfig config;
+//   config.state_dims = 1;
+//   config.action_min = {0.0};
+//   config.action_max = {1.0};
+//   fido::KernelQLearner learner(config);
+//   auto action = learner.choose_action({light});
+//   ... act ...
+//   learner.reward(0.8, {light_after});
+//
+// The model (docs/algorithm.md, "Kernel Q-learning"): Q(s, a) is a Gaussian process with zero prior
+// mean over x = (s, u), u being the action normalised to [-1, 1] per dimension, and the kernel
+//   k(x, x') = v * exp(-|s - s'|^2 / (2 ls^2) - |u - u'|^2 / (2 la^2))            (local part)
+//            + c * (P + (P - 1 + rho) * u.u'),   P = (1 + s.s')^p                  (global part)
+// The local part fits any smooth response; the global part lets a few samples of one state
+// extend to every state (Q linear in the action with state-dependent slopes). Each stored
+// transition (s, a, r, s') has the fitted-Q target r + discount * max over a' of mu(s', a'),
+// refreshed round-robin as the model changes. Exploration is optimistic: the action maximising
+// mu + exploration * sigma. The hyperparameters (ls, la, c, noise, p) are chosen from their grids by
+// maximum a posteriori (marginal likelihood with a log-normal prior on ls), by hill climbing, as
+// data arrive. A change detector forgets the points from before the task changed.
+//
+// Every field other than state_dims, action_min, action_max and seed has one default that is the
+// same for every task. Arithmetic is in double whatever FIDO_SCALAR is (the factor of a 128-point
+// kernel matrix needs it). Not thread-safe. Copying clones the learner; moving is cheap.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#if !defined(FIDO_NO_FILESYSTEM)
+#include <filesystem>
+#endif
+#include <initializer_list>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "fido/learner.h"
+
+namespace fido {
+
+// The most action dimensions KernelQLearner accepts: its action search keeps a grid of at least
+// two levels per dimension.
+inline constexpr std::size_t kKernelMaxActionDims = 12;
+
+struct KernelQLearnerConfig {
+  std::size_t state_dims = 0;
+  std::vector<double> action_min, action_max;  // the box of allowed actions; min < max per dim
+  std::uint64_t seed = 0;
+
+  // The points (transitions) the model keeps, newest first; the oldest leaves when a new one
+  // comes. In [2, 1024]. Cost grows as memory^2 per reward (docs/algorithm.md).
+  std::size_t memory_capacity = 128;
+  double discount = 0.7;               // γ of the fitted-Q targets, in [0, 1)
+  std::size_t targets_per_reward = 8;  // stored targets refreshed per reward, round-robin
+
+  // The hyperparameter grids searched by maximum a posteriori. Each is non-empty, positive
+  // (linear_weights: >= 0) and finite; state_degrees in [1, 4].
+  std::vector<double> state_length_scales = {0.1, 0.2, 0.35, 0.7, 1.4};  // ls
+  std::vector<double> action_length_scales = {0.7, 1.4};                 // la (of u in [-1, 1])
+  std::vector<double> linear_weights = {0.01, 0.1};                      // c
+  std::vector<double> noise_variances = {0.01, 0.03, 0.1};               // of a target
+  std::vector<std::size_t> state_degrees = {2};                          // p
+  // The log-normal prior on ls: median and the standard deviation of ln ls. width 0: no prior.
+  double state_length_prior = 0.7;
+  double state_length_prior_width = 0.3;
+
+  double local_variance = 1.0;      // v, >= 0 (0 switches the local part off)
+  double pure_action_weight = 0.1;  // rho in [0, 1]: the weight of Q's state-independent slope
+
+  std::size_t search_points = 32;  // action-grid points per search (>= 2^action_dims)
+  double exploration = 1.0;        // the sigma weight of the optimistic action, >= 0
+
+  // Forgetting: a CUSUM over the log-likelihood ratio of each new target under a model of the
+  // last change_window points against the whole memory; above change_threshold, the points from
+  // before the change are dropped. change_window 0 switches it off.
+  std::size_t change_window = 4;
+  double change_threshold = 3.0;
+
+  // Throws std::invalid_argument naming the first bad field and its value.
+  void validate() const;
+  std::size_t action_dims() const { return action_min.size(); }
+};
+
+class KernelQLearner final : public Learner {
+ public:
+  // Throws std::invalid_argument when the config is invalid.
+  explicit KernelQLearner(KernelQLearnerConfig config);
+  ~KernelQLearner() override;
+  KernelQLearner(const KernelQLearner& other);
+  KernelQLearner& operator=(const KernelQLearner& other);
+  KernelQLearner(KernelQLearner&& other) noexcept;
+  KernelQLearner& operator=(KernelQLearner&& other) noexcept;
+
+  using Learner::best_action;
+  using Learner::choose_action;
+  using Learner::reward;
+  // The optimistic action for `state`. reward() prepares it for the state it is given, so the
+  // usual loop's call costs a comparison.
+  std::vector<double> choose_action(std::span<const double> state) override;
+  // The action maximising the model's mean over the box (grid, then gradient steps).
+  std::vector<double> best_action(std::span<const double> state) const override;
+  void reward(double reward, std::span<const double> new_state) override;
+  // Learns from an experience the caller observed: `action` (clamped into the box) taken in
+  // `state` earned `reward` and led to `new_state`. The same learning as reward(); the pending
+  // action is left as it was. Throws std::invalid_argument, changing nothing, for a wrong size or
+  // a non-finite or too large value.
+  void learn(std::span<const double> state, std::span<const double> action, double reward,
+             std::span<const double> new_state);
+  void learn(std::initializer_list<double> state, std::initializer_list<double> action,
+             double reward, std::initializer_list<double> new_state) {
+    learn(std::span<const double>(state.begin(), state.size()),
+          std::span<const double>(action.begin(), action.size()), reward,
+          std::span<const double>(new_state.begin(), new_state.size()));
+  }
+  void reset() override;
+  LearnerStats stats() const override;
+
+  // The posterior standard deviation of Q at the last action chosen, as a share of its prior
+  // standard deviation there: 1 knows nothing, 0 is certain. 1 before the first choice.
+  double uncertainty() const;
+  const KernelQLearnerConfig& config() const;
+
+  // Persistence of the whole learner (memory, factor, targets, hyperparameters and their search,
+  // change detector, RNG, pending and prepared actions). A loaded learner continues bit for bit as
+  // the saved one would have. The same container and guarantees as ControlSystem's.
+#if !defined(FIDO_NO_FILESYSTEM)  // CMake option FIDO_WITH_FILESYSTEM (default ON)
+  void save(const std::filesystem::path& file) const;
+  static KernelQLearner load(const std::filesystem::path& file);
+#endif
+  std::vector<std::uint8_t> to_bytes() const;
+  static KernelQLearner from_bytes(std::span<const std::uint8_t> bytes);
+  // The same, naming `source` in the errors.
+  static KernelQLearner from_bytes(std::span<const std::uint8_t> bytes, const std::string& source);
+
+  struct Impl;
+
+ private:
+  explicit KernelQLearner(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// An upper bound, in bytes, on the heap a KernelQLearner built from `config` holds at any moment
+// (at full memory, during a hyperparameter evaluation), with 32 bytes of allocator overhead per
+// block. Throws std::invalid_argument when the config is invalid.
+std::size_t memory_bound(const KernelQLearnerConfig& config);
+
+}  // namespace fido

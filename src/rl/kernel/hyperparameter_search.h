@@ -1,0 +1,92 @@
+// Choosing the kernel's hyperparameters from the data, with no per-task tuning: maximum a
+// posteriori over grids of values, that is, the log marginal likelihood of the stored targets
+//   ln p(y | theta) = -1/2 y^T A^-1 y - 1/2 ln det A - n/2 ln 2 pi,   A = K_theta + noise I,
+// plus a log-normal prior on the state length-scale, ln p(ls) = -(ln ls - ln median)^2 / (2 w^2)
+// (without it, the likelihood picks badly while the states of one trial barely move).
+//
+// The search climbs the grid: a sweep scores the current point and its neighbours (one step along
+// each axis) and moves to the best. While the memory holds at most kFullSweepPoints points a
+// whole sweep runs in one reward; beyond, one candidate is scored per reward on a snapshot of the
+// data taken when the sweep began, which keeps reward()'s cost at one factorisation at most.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rl/kernel/combined_kernel.h"
+#include "rl/kernel/transition_model.h"
+
+namespace fido::rl::kernel {
+
+inline constexpr std::size_t kFullSweepPoints = 32;
+inline constexpr std::size_t kAxes = 5;  // state length, action length, linear weight, noise, degree
+using GridIndex = std::array<std::size_t, kAxes>;
+
+struct HyperparameterAxes {
+  std::vector<double> state_lengths, action_lengths, linear_weights, noise_variances;
+  std::vector<std::size_t> state_degrees;
+  double state_length_prior = 0.7;
+  double state_length_prior_width = 0.3;  // 0: no prior
+
+  std::size_t axis_size(std::size_t axis) const;
+  Hyperparameters at(const GridIndex& index) const;
+  // Where the search starts: the state length nearest the prior's median, and the middle (lower
+  // middle) of every other axis.
+  GridIndex start() const;
+};
+
+// The log posterior (up to a constant) of hyperparameters h for targets y at inputs x (one
+// column each), using `gram` (at least n x n) as scratch.
+double log_posterior(const KernelShape& shape, const HyperparameterAxes& axes, const Hyperparameters& h,
+                     const Eigen::Ref<const Eigen::MatrixXd>& inputs,
+                     const Eigen::Ref<const Eigen::VectorXd>& targets, Eigen::MatrixXd& gram,
+                     Eigen::VectorXd& scratch);
+
+class HyperparameterSearch {
+ public:
+  HyperparameterSearch(const KernelShape& shape, HyperparameterAxes axes, std::size_t capacity);
+
+  const HyperparameterAxes& axes() const { return axes_; }
+  const GridIndex& centre() const { return centre_; }
+  Hyperparameters current() const { return axes_.at(centre_); }
+
+  // One step of the search on the model's data; true when the centre moved (the caller then sets
+  // the model's hyperparameters to current()).
+  bool step(const TransitionModel& model);
+  void reset();
+  // Drops the sweep in progress (its snapshot no longer describes the memory).
+  void abandon_sweep();
+
+  // The sweep in progress, for persistence.
+  struct Sweep {
+    std::vector<GridIndex> candidates;  // [0] is the centre
+    std::vector<double> scores;         // of candidates[0 .. scores.size())
+    std::size_t points = 0;             // the data snapshot's size (0: a one-reward sweep)
+    Eigen::MatrixXd inputs;             // input_dims x capacity: the snapshot in its first points
+    Eigen::VectorXd targets;            // capacity
+  };
+  const Sweep& sweep() const { return sweep_; }
+  // False when the state does not fit the axes or the capacity.
+  bool restore(const GridIndex& centre, std::vector<GridIndex> candidates, std::vector<double> scores,
+               const Eigen::MatrixXd& inputs, const Eigen::VectorXd& targets);
+
+ private:
+  void begin_sweep();
+  // Moves to the best candidate scored; true when that is not the centre.
+  bool finish_sweep();
+  double score(const GridIndex& index, const Eigen::Ref<const Eigen::MatrixXd>& inputs,
+               const Eigen::Ref<const Eigen::VectorXd>& targets);
+
+  KernelShape shape_;
+  HyperparameterAxes axes_;
+  std::size_t capacity_;
+  GridIndex centre_;
+  Sweep sweep_;
+  Eigen::MatrixXd gram_;     // capacity x capacity
+  Eigen::VectorXd scratch_;  // capacity
+};
+
+}  // namespace fido::rl::kernel
