@@ -48,6 +48,7 @@ endfunction()
 
 fido_fuzz_target(control_system_model control_system_model.cpp)
 fido_fuzz_target(discrete_q_learner_model discrete_q_learner_model.cpp)
+fido_fuzz_target(kernel_q_learner_model kernel_q_learner_model.cpp)
 # fido serve's request handling: body JSON -> command, and whole requests through its parser.
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)

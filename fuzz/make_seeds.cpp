@@ -9,6 +9,7 @@
 
 #include "fido/control_system.h"
 #include "fido/discrete_q_learner.h"
+#include "fido/kernel_q_learner.h"
 #include "fido/rng.h"
 
 namespace {
@@ -81,6 +82,8 @@ int main(int argc, char** argv) {
   const fs::path dq = fs::path(argv[1]) / "discrete_q_learner_model";
   fs::create_directories(cs);
   fs::create_directories(dq);
+  const fs::path kq = fs::path(argv[1]) / "kernel_q_learner_model";
+  fs::create_directories(kq);
 
   fido::ControlSystemConfig tiny = small_cs(1, {0.0}, {1.0});
   tiny.hidden_layers = {1};
@@ -122,5 +125,25 @@ int main(int argc, char** argv) {
   off.experience_replay = false;
   off.hidden_activation = fido::nn::Activation::relu;
   write(dq, "3x2_no_replay_relu", fido::DiscreteQLearner(off), 3, 5, true);
+
+  // The kernel learner: a memory of 6 keeps each seed small, and 10 rewards make points leave it.
+  const auto small_kq = [](std::size_t dims, std::vector<double> lo, std::vector<double> hi) {
+    fido::KernelQLearnerConfig c;
+    c.state_dims = dims;
+    c.action_min = std::move(lo);
+    c.action_max = std::move(hi);
+    c.seed = 3;
+    c.memory_capacity = 6;
+    c.targets_per_reward = 2;
+    c.change_window = 2;
+    return c;
+  };
+  write(kq, "1x1_fresh", fido::KernelQLearner(small_kq(1, {0.0}, {1.0})), 1, 0, false);
+  write(kq, "1x1_trained_pending", fido::KernelQLearner(small_kq(1, {0.0}, {1.0})), 1, 10, true);
+  fido::KernelQLearnerConfig grids = small_kq(2, {-1.0, 0.0}, {1.0, 5.0});
+  grids.state_length_scales = {0.5};
+  grids.state_degrees = {1, 2};
+  grids.change_window = 0;
+  write(kq, "2x2_grids", fido::KernelQLearner(grids), 2, 8, false);
   return 0;
 }

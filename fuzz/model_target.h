@@ -26,6 +26,7 @@
 #include "fido/control_system.h"
 #include "fido/discrete_q_learner.h"
 #include "fido/errors.h"
+#include "fido/kernel_q_learner.h"
 #include "fido/scalar.h"
 #include "fuzz_target.h"
 #include "persist/model_format.h"
@@ -44,6 +45,15 @@ inline bool valid_action(const ControlSystem& l, const std::vector<double>& a) {
 inline bool valid_action(const DiscreteQLearner& l, const std::vector<double>& a) {
   const auto& actions = l.config().actions;
   return std::find(actions.begin(), actions.end(), a) != actions.end();
+}
+
+inline bool valid_action(const KernelQLearner& l, const std::vector<double>& a) {
+  const KernelQLearnerConfig& c = l.config();
+  if (a.size() != c.action_dims()) return false;
+  for (std::size_t d = 0; d < a.size(); ++d) {
+    if (!(a[d] >= c.action_min[d] && a[d] <= c.action_max[d])) return false;
+  }
+  return true;
 }
 
 // `bytes` with the header's payload size and the trailing CRC-32 set to match (model_format.h).

@@ -91,6 +91,15 @@ void KernelQLearnerConfig::validate() const {
   for (std::size_t d = 0; d < action_min.size(); ++d) corners *= 2;
   require(search_points >= corners && search_points <= 65536, "search_points",
           static_cast<double>(search_points), "must be in [2^action_dims, 65536]");
+  // One choose_action() scores every grid point against the whole memory (a triangular solve
+  // each): bound that work, so that no config (a corrupted model file's, say) makes a call run for
+  // minutes.
+  const double search_work = static_cast<double>(search_points) * static_cast<double>(memory_capacity) *
+                             static_cast<double>(memory_capacity);
+  if (search_work > 1e8) {
+    bad("search_points", std::to_string(search_points),
+        "with memory_capacity, one choose_action() would do more than 1e8 kernel steps");
+  }
   require(std::isfinite(exploration) && exploration >= 0 && exploration <= 1e3, "exploration", exploration,
           "must be in [0, 1000]");
   require(change_window < memory_capacity && change_window <= 64, "change_window",

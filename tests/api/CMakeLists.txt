@@ -3,6 +3,7 @@ fido_test(control_system_test control_system_test.cpp)
 fido_test(discrete_q_learner_test discrete_q_learner_test.cpp)
 fido_test(learner_contract_test learner_contract_test.cpp)
 fido_test(persistence_test persistence_test.cpp)
+fido_test(kernel_q_learner_test kernel_q_learner_test.cpp)
 fido_test(memory_bound_test memory_bound_test.cpp)
 # It counts the heap by interposing malloc, which a static (cross) or sanitized build cannot do.
 if(CMAKE_CROSSCOMPILING OR FIDO_SANITIZE)

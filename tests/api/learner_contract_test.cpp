@@ -243,7 +243,7 @@ TYPED_TEST(LearnerContract, HugeRewardsNeitherHangNorPoisonTheLearner) {
     const std::string problem = fido::testing::run_isolated(
         [replay]() -> std::string {
           auto c = LearnerTraits<TypeParam>::config(5);
-          c.experience_replay = replay;
+          LearnerTraits<TypeParam>::set_replay(c, replay);
           TypeParam l(c);
           for (int i = 0; i < 12; ++i) {
             l.choose_action({0.1, 0.2});
@@ -287,13 +287,13 @@ TYPED_TEST(LearnerContract, AFreshLearnerHasNoHistory) {
   EXPECT_EQ(s.replay_size, 0u);
   EXPECT_EQ(s.architecture_changes, 0u);
   EXPECT_GT(s.temperature, 0.0);
-  EXPECT_GT(s.hidden_neurons, 0u);
+  if (LearnerTraits<TypeParam>::kHasNetwork) EXPECT_GT(s.hidden_neurons, 0u);
   EXPECT_TRUE(std::isfinite(s.uncertainty) && s.uncertainty >= 0.0) << s.uncertainty;
 }
 
 TYPED_TEST(LearnerContract, CountsRewardsAndFillsReplayToCapacity) {
   auto c = LearnerTraits<TypeParam>::config(7);
-  c.replay_capacity = 16;
+  LearnerTraits<TypeParam>::set_memory(c, 16);
   TypeParam l(c);
   fido::Rng world(9);
   for (std::size_t i = 1; i <= 60; ++i) {
@@ -303,7 +303,7 @@ TYPED_TEST(LearnerContract, CountsRewardsAndFillsReplayToCapacity) {
     ASSERT_EQ(s.rewards, i);
     ASSERT_EQ(s.replay_size, std::min<std::size_t>(i, 16));
     ASSERT_GT(s.temperature, 0.0);
-    ASSERT_GT(s.hidden_neurons, 0u);
+    if (LearnerTraits<TypeParam>::kHasNetwork) ASSERT_GT(s.hidden_neurons, 0u);
     ASSERT_TRUE(std::isfinite(s.uncertainty) && s.uncertainty >= 0.0) << s.uncertainty;
   }
   // A rejected reward() is not counted.

@@ -176,6 +176,16 @@ struct Kind<fido::DiscreteQLearner> {
   }
 };
 
+template <>
+struct Kind<fido::KernelQLearner> {
+  using Other = fido::ControlSystem;
+  static fido::KernelQLearnerConfig config(std::uint64_t seed) {
+    fido::KernelQLearnerConfig c = LearnerTraits<fido::KernelQLearner>::config(seed);
+    c.memory_capacity = 100;  // smaller than the training run: points have left the factor
+    return c;
+  }
+};
+
 template <class L>
 L make(std::uint64_t seed = 5) {
   return L(Kind<L>::config(seed));

@@ -24,3 +24,6 @@ if(TARGET fido_cli)
   add_dependencies(bench_program_test fido_cli)
   target_compile_definitions(bench_program_test PRIVATE FIDO_CLI_PATH="$<TARGET_FILE:fido_cli>")
 endif()
+# The kernel learner on the simulated tasks, by the benchmark's protocol.
+fido_test(kernel_learning_test kernel_learning_test.cpp LABELS learning)
+target_link_libraries(kernel_learning_test PRIVATE fido::bench fido::sim)

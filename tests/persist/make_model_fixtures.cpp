@@ -19,6 +19,7 @@
 
 #include "fido/control_system.h"
 #include "fido/discrete_q_learner.h"
+#include "fido/kernel_q_learner.h"
 #include "fido/learner.h"
 #include "fido/rng.h"
 #include "fido/scalar.h"
@@ -184,6 +185,43 @@ void discrete_q_learner_fixtures(const fs::path& dir) {
   make("3x1_deep_sgd_noreplay", deep, 50, false);
 }
 
+void kernel_q_learner_fixtures(const fs::path& dir) {
+  const auto make = [&](const std::string& shape, const fido::KernelQLearnerConfig& c, int rewards,
+                        bool pending) {
+    fido::KernelQLearner l(c);
+    train(l, c.state_dims, 300 + c.seed, rewards, pending);
+    write_fixture(dir, "kernel_q_learner", shape, l, c.state_dims, pending);
+  };
+  fido::KernelQLearnerConfig flash;
+  flash.state_dims = 1;
+  flash.action_min = {0.0};
+  flash.action_max = {1.0};
+  flash.seed = 7;
+  make("1x1_fresh", flash, 0, false);
+
+  // A memory of 40 after 70 rewards: points have left the factor, and a hyperparameter sweep is
+  // on a snapshot (one candidate per reward past 32 points); an action pending.
+  fido::KernelQLearnerConfig drive;
+  drive.state_dims = 2;
+  drive.action_min = {-1.0, 0.0};
+  drive.action_max = {1.0, 5.0};
+  drive.seed = 5;
+  drive.memory_capacity = 40;
+  make("2x2_trained_pending", drive, 70, true);
+
+  // Three sensors, one output, other grids and no forgetting.
+  fido::KernelQLearnerConfig other;
+  other.state_dims = 3;
+  other.action_min = {-2.0};
+  other.action_max = {2.0};
+  other.seed = 11;
+  other.memory_capacity = 24;
+  other.state_length_scales = {0.5, 1.0};
+  other.state_degrees = {1, 2};
+  other.change_window = 0;
+  make("3x1_grids_noforgetting", other, 30, false);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -195,5 +233,6 @@ int main(int argc, char** argv) {
   fs::create_directories(dir);
   control_system_fixtures(dir);
   discrete_q_learner_fixtures(dir);
+  kernel_q_learner_fixtures(dir);
   return 0;
 }

@@ -23,6 +23,7 @@
 
 #include "fido/control_system.h"
 #include "fido/discrete_q_learner.h"
+#include "fido/kernel_q_learner.h"
 #include "fido/errors.h"
 #include "fido/learner.h"
 #include "fido/rng.h"
@@ -197,6 +198,8 @@ TEST_P(ModelFixture, LoadsActsAsSavedAndGoesOnLearning) {
     check_fixture<fido::ControlSystem>(f);
   } else if (f.kind == "discrete_q_learner") {
     check_fixture<fido::DiscreteQLearner>(f);
+  } else if (f.kind == "kernel_q_learner") {
+    check_fixture<fido::KernelQLearner>(f);
   } else {
     FAIL() << f.name << ": no loader for the kind '" << f.kind << "'";
   }
@@ -220,6 +223,8 @@ TEST(ModelFixtures, EveryVersionOfEveryLearnerHasFixtures) {
   }
   EXPECT_EQ(*versions["control_system"].begin(), 1u);
   EXPECT_EQ(*versions["discrete_q_learner"].begin(), 1u);
+  EXPECT_TRUE(versions.count("kernel_q_learner"));
+  EXPECT_EQ(*versions["kernel_q_learner"].begin(), 2u);  // it first saved in version 2
 }
 
 // Format version 2 added the writer's name at the start of every payload: older files load with

@@ -13,6 +13,7 @@
 
 #include "fido/control_system.h"
 #include "fido/discrete_q_learner.h"
+#include "fido/kernel_q_learner.h"
 
 namespace fido::testing {
 
@@ -20,13 +21,17 @@ template <class L>
 struct LearnerTraits;
 
 // Every learner's small config has 2 state dimensions and 2 action dimensions (or discrete actions
-// of 2 dimensions) and the given seed; the suites change its common fields (seed, replay_capacity,
-// experience_replay) by name.
+// of 2 dimensions) and the given seed; the suites change its memory through set_memory() (replay
+// capacity, or the kernel learner's memory) and set_replay() (experience replay on or off, where
+// the learner has it). kHasNetwork: the learner's stats() report hidden neurons.
 inline constexpr std::size_t kStateDims = 2;
 
 template <>
 struct LearnerTraits<ControlSystem> {
   static constexpr const char* kName = "ControlSystem";
+  static constexpr bool kHasNetwork = true;
+  static void set_memory(ControlSystemConfig& c, std::size_t points) { c.replay_capacity = points; }
+  static void set_replay(ControlSystemConfig& c, bool on) { c.experience_replay = on; }
   static ControlSystemConfig config(std::uint64_t seed) {
     ControlSystemConfig c;
     c.state_dims = kStateDims;
@@ -49,6 +54,9 @@ struct LearnerTraits<ControlSystem> {
 template <>
 struct LearnerTraits<DiscreteQLearner> {
   static constexpr const char* kName = "DiscreteQLearner";
+  static constexpr bool kHasNetwork = true;
+  static void set_memory(DiscreteQLearnerConfig& c, std::size_t points) { c.replay_capacity = points; }
+  static void set_replay(DiscreteQLearnerConfig& c, bool on) { c.experience_replay = on; }
   static DiscreteQLearnerConfig config(std::uint64_t seed) {
     DiscreteQLearnerConfig c;
     c.state_dims = kStateDims;
@@ -63,7 +71,31 @@ struct LearnerTraits<DiscreteQLearner> {
   }
 };
 
-using AllLearners = ::testing::Types<ControlSystem, DiscreteQLearner>;
+template <>
+struct LearnerTraits<KernelQLearner> {
+  static constexpr const char* kName = "KernelQLearner";
+  static constexpr bool kHasNetwork = false;
+  static void set_memory(KernelQLearnerConfig& c, std::size_t points) { c.memory_capacity = points; }
+  static void set_replay(KernelQLearnerConfig&, bool) {}  // its memory is its model
+  static KernelQLearnerConfig config(std::uint64_t seed) {
+    KernelQLearnerConfig c;
+    c.state_dims = kStateDims;
+    c.action_min = {-1.0, 0.0};
+    c.action_max = {1.0, 5.0};
+    c.seed = seed;
+    return c;
+  }
+  static bool valid_action(const KernelQLearner& l, const std::vector<double>& a) {
+    const KernelQLearnerConfig& c = l.config();
+    if (a.size() != c.action_min.size()) return false;
+    for (std::size_t d = 0; d < a.size(); ++d) {
+      if (!(a[d] >= c.action_min[d] && a[d] <= c.action_max[d])) return false;
+    }
+    return true;
+  }
+};
+
+using AllLearners = ::testing::Types<ControlSystem, DiscreteQLearner, KernelQLearner>;
 
 // Names the typed tests after the learner: Persistence/ControlSystem.RoundTrip...
 struct LearnerNames {

@@ -206,6 +206,12 @@ double ActionSearch::climb(const TransitionModel& model, double* u, double value
   return value;
 }
 
+double ActionSearch::mean_and_gradient(const TransitionModel& model, std::span<const double> state,
+                                       std::span<const double> u, Eigen::VectorXd& gradient) {
+  prepare(model, state);
+  return value_and_gradient(model, u.data(), gradient);
+}
+
 double ActionSearch::greedy(const TransitionModel& model, std::span<const double> state,
                             std::span<double> u) {
   FIDO_ASSERT(state.size() == shape_.state_dims && u.size() == shape_.action_dims);

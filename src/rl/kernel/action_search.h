@@ -31,6 +31,10 @@ class ActionSearch {
   // Writes argmax_u mu + beta sigma to `u`; returns sigma / prior standard deviation there.
   double optimistic(const TransitionModel& model, std::span<const double> state, double beta,
                     Rng& rng, std::span<double> u);
+  // mu(state, u) and d mu / d u (into `gradient`, action_dims values), as the greedy search's
+  // gradient steps compute them; for tests.
+  double mean_and_gradient(const TransitionModel& model, std::span<const double> state,
+                           std::span<const double> u, Eigen::VectorXd& gradient);
 
  private:
   // Per-point factors of the kernel for `state` (weights, global part's constant and slope).

@@ -1,0 +1,249 @@
+// KernelQLearner as a robot program uses it: config checks, learning a few tasks over many seeds,
+// forgetting after a change, learn(), load_learner() and memory_bound(). The Learner contract and
+// persistence are the typed suites' (learner_contract_test, persistence_test).
+#include "fido/kernel_q_learner.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "fido/control_system.h"
+#include "fido/discrete_q_learner.h"
+#include "fido/errors.h"
+#include "fido/model_file.h"
+#include "fido/rng.h"
+#include "support/temp_dir.h"
+
+namespace {
+
+using fido::KernelQLearner;
+using fido::KernelQLearnerConfig;
+
+KernelQLearnerConfig small_config(std::uint64_t seed = 1) {
+  KernelQLearnerConfig c;
+  c.state_dims = 1;
+  c.action_min = {0.0};
+  c.action_max = {1.0};
+  c.seed = seed;
+  return c;
+}
+
+void expect_rejected(const std::function<void(KernelQLearnerConfig&)>& change, const std::string& field) {
+  KernelQLearnerConfig c = small_config();
+  change(c);
+  try {
+    KernelQLearner l(c);
+    ADD_FAILURE() << field << ": accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+  }
+}
+
+TEST(KernelQLearner, RejectsBadConfigsNamingTheField) {
+  expect_rejected([](auto& c) { c.state_dims = 0; }, "state_dims");
+  expect_rejected([](auto& c) { c.action_min = {}; c.action_max = {}; }, "action_min");
+  expect_rejected([](auto& c) { c.action_max = {0.0}; }, "action_max");
+  expect_rejected([](auto& c) { c.action_max = {1.0, 2.0}; }, "action_max");
+  expect_rejected([](auto& c) { c.action_min = {NAN}; }, "action_min");
+  expect_rejected([](auto& c) { c.action_min.assign(13, 0.0); c.action_max.assign(13, 1.0); }, "action_min");
+  expect_rejected([](auto& c) { c.memory_capacity = 1; }, "memory_capacity");
+  expect_rejected([](auto& c) { c.memory_capacity = 5000; }, "memory_capacity");
+  expect_rejected([](auto& c) { c.discount = 1.0; }, "discount");
+  expect_rejected([](auto& c) { c.targets_per_reward = 1000; }, "targets_per_reward");
+  expect_rejected([](auto& c) { c.state_length_scales = {}; }, "state_length_scales");
+  expect_rejected([](auto& c) { c.action_length_scales = {0.0}; }, "action_length_scales");
+  expect_rejected([](auto& c) { c.linear_weights = {-1.0}; }, "linear_weights");
+  expect_rejected([](auto& c) { c.noise_variances = {1e-9}; }, "noise_variances");
+  expect_rejected([](auto& c) { c.state_degrees = {5}; }, "state_degrees");
+  expect_rejected([](auto& c) { c.state_length_prior = 0; }, "state_length_prior");
+  expect_rejected([](auto& c) { c.local_variance = -1; }, "local_variance");
+  expect_rejected([](auto& c) { c.local_variance = 0; c.linear_weights = {0.0}; }, "local_variance");
+  expect_rejected([](auto& c) { c.pure_action_weight = 2; }, "pure_action_weight");
+  expect_rejected([](auto& c) { c.action_min.assign(3, 0.0); c.action_max.assign(3, 1.0); c.search_points = 7; },
+                  "search_points");
+  expect_rejected([](auto& c) { c.exploration = -1; }, "exploration");
+  expect_rejected([](auto& c) { c.change_window = 128; }, "change_window");
+  expect_rejected([](auto& c) { c.change_threshold = 0; }, "change_threshold");
+}
+
+TEST(KernelQLearner, BadCallsThrowAndChangeNothing) {
+  KernelQLearner l(small_config());
+  EXPECT_THROW(l.reward(1.0, {0.5}), std::invalid_argument) << "no pending action";
+  l.choose_action({0.2});
+  const auto before = l.to_bytes();
+  EXPECT_THROW(l.choose_action({0.1, 0.2}), std::invalid_argument);
+  EXPECT_THROW(l.choose_action({NAN}), std::invalid_argument);
+  EXPECT_THROW(l.reward(NAN, {0.5}), std::invalid_argument);
+  EXPECT_THROW(l.reward(1e7, {0.5}), std::invalid_argument);
+  EXPECT_THROW(l.reward(1.0, {INFINITY}), std::invalid_argument);
+  EXPECT_THROW(l.learn({0.1}, {0.5, 0.5}, 1.0, {0.1}), std::invalid_argument);
+  EXPECT_THROW(l.learn({0.1}, {NAN}, 1.0, {0.1}), std::invalid_argument);
+  EXPECT_THROW(l.best_action({}), std::invalid_argument);
+  EXPECT_EQ(l.to_bytes(), before);
+}
+
+TEST(KernelQLearner, HugeStatesAreClampedNotFatal) {
+  KernelQLearner l(small_config());
+  for (int i = 0; i < 40; ++i) {
+    const double s = i % 2 == 0 ? 1e300 : -1e300;
+    const auto a = l.choose_action({s});
+    ASSERT_TRUE(a[0] >= 0 && a[0] <= 1);
+    l.reward(a[0] > 0.5 ? 1 : -1, {s});
+  }
+  EXPECT_TRUE(std::isfinite(l.best_action({1e300})[0]));
+  EXPECT_NO_THROW(KernelQLearner::from_bytes(l.to_bytes()));
+}
+
+// A one-step task: in state s in [-1, 1] the best action is (s + 1) / 2; reward 1 - 4 |a - best|.
+double follow_reward(double s, double a) { return 1 - 4 * std::abs(a - (s + 1) / 2); }
+
+// Rewards until the greedy action is within 0.1 of the best at 9 test states, or 0 if not by 60.
+int rewards_to_follow(KernelQLearner& l, fido::Rng& world) {
+  for (int i = 1; i <= 60; ++i) {
+    const double s = world.uniform(-1, 1);
+    const auto a = l.choose_action({s});
+    l.reward(follow_reward(s, a[0]), {world.uniform(-1, 1)});
+    bool ok = true;
+    for (int k = 0; k <= 8 && ok; ++k) {
+      const double t = -1 + 0.25 * k;
+      ok = std::abs(l.best_action({t})[0] - (t + 1) / 2) < 0.1;
+    }
+    if (ok) return i;
+  }
+  return 0;
+}
+
+TEST(KernelQLearner, LearnsAStateDependentActionOverManySeeds) {
+  std::vector<int> rewards;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    KernelQLearner l(small_config(seed));
+    fido::Rng world(100 + seed);
+    rewards.push_back(rewards_to_follow(l, world));
+  }
+  int solved = 0;
+  for (int r : rewards) solved += r > 0;
+  std::sort(rewards.begin(), rewards.end(), [](int a, int b) { return (a == 0 ? 1000 : a) < (b == 0 ? 1000 : b); });
+  EXPECT_GE(solved, 19);
+  EXPECT_LE(rewards[9], 30) << "median rewards to learn";
+}
+
+TEST(KernelQLearner, RelearnsAfterTheTaskChangesWithForgetting) {
+  // Learn "best = (s + 1) / 2", then the task flips to "best = (1 - s) / 2". With the change
+  // detector the median relearning is faster than without, and not much slower than fresh.
+  auto relearn = [](std::size_t window) {
+    std::vector<int> counts;
+    for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+      KernelQLearnerConfig c = small_config(seed);
+      c.change_window = window;
+      KernelQLearner l(c);
+      fido::Rng world(200 + seed);
+      for (int i = 0; i < 60; ++i) {
+        const double s = world.uniform(-1, 1);
+        l.reward(follow_reward(s, l.choose_action({s})[0]), {world.uniform(-1, 1)});
+      }
+      int count = 0;
+      for (int i = 1; i <= 120 && count == 0; ++i) {
+        const double s = world.uniform(-1, 1);
+        l.reward(follow_reward(-s, l.choose_action({s})[0]), {world.uniform(-1, 1)});
+        bool ok = true;
+        for (int k = 0; k <= 8 && ok; ++k) {
+          const double t = -1 + 0.25 * k;
+          ok = std::abs(l.best_action({t})[0] - (1 - t) / 2) < 0.1;
+        }
+        if (ok) count = i;
+      }
+      counts.push_back(count == 0 ? 1000 : count);
+    }
+    std::sort(counts.begin(), counts.end());
+    return counts[counts.size() / 2];
+  };
+  const int with = relearn(4), without = relearn(0);
+  EXPECT_LT(with, without) << "forgetting on: " << with << ", off: " << without;
+  EXPECT_LE(with, 40);
+}
+
+TEST(KernelQLearner, LearnTakesAnObservedExperienceAndKeepsThePendingAction) {
+  KernelQLearner a(small_config()), b(small_config());
+  const auto chosen = a.choose_action({0.3});
+  a.learn({0.3}, {0.9}, 1.0, {0.3});
+  EXPECT_EQ(a.stats().rewards, 1u);
+  EXPECT_EQ(a.stats().replay_size, 1u);
+  EXPECT_NO_THROW(a.reward(0.5, {0.3})) << "the pending action survives learn()";
+  b.learn({0.3}, {5.0}, 1.0, {0.3});  // out of the box: clamped to 1
+  EXPECT_NEAR(b.best_action({0.3})[0], 1.0, 0.05);
+  (void)chosen;
+}
+
+TEST(KernelQLearner, StatsAndUncertainty) {
+  KernelQLearner l(small_config());
+  EXPECT_EQ(l.uncertainty(), 1.0);
+  fido::Rng world(3);
+  double first = 0;
+  for (int i = 0; i < 30; ++i) {
+    l.choose_action({0.5});
+    if (i == 0) first = l.uncertainty();
+    l.reward(world.uniform(-1, 1), {0.5});
+  }
+  l.choose_action({0.5});
+  EXPECT_LT(l.uncertainty(), first) << "thirty samples of one state make it surer there";
+  EXPECT_GE(l.uncertainty(), 0.0);
+  EXPECT_EQ(l.stats().uncertainty, l.uncertainty());
+  EXPECT_EQ(l.stats().replay_size, 30u);
+  EXPECT_EQ(l.stats().hidden_neurons, 0u);
+}
+
+TEST(LoadLearner, OpensEveryKindByWhatItsFileSays) {
+  fido::testing::TempDir dir;
+  KernelQLearner kernel(small_config());
+  kernel.choose_action({0.1});
+  kernel.reward(1.0, {0.2});
+  fido::ControlSystemConfig cc;
+  cc.state_dims = 1;
+  cc.action_min = {0.0};
+  cc.action_max = {1.0};
+  fido::ControlSystem fido_learner(cc);
+  fido::DiscreteQLearnerConfig dc;
+  dc.state_dims = 1;
+  dc.actions = {{0.0}, {1.0}};
+  fido::DiscreteQLearner discrete(dc);
+  kernel.save(dir.path() / "k.fido");
+  fido_learner.save(dir.path() / "c.fido");
+  discrete.save(dir.path() / "d.fido");
+
+  auto k = fido::load_learner(dir.path() / "k.fido");
+  ASSERT_NE(dynamic_cast<KernelQLearner*>(k.get()), nullptr);
+  EXPECT_EQ(k->stats().rewards, 1u);
+  EXPECT_EQ(k->best_action({0.3}), kernel.best_action({0.3}));
+  EXPECT_NE(dynamic_cast<fido::ControlSystem*>(fido::load_learner(dir.path() / "c.fido").get()), nullptr);
+  EXPECT_NE(dynamic_cast<fido::DiscreteQLearner*>(fido::load_learner(dir.path() / "d.fido").get()), nullptr);
+  EXPECT_NE(dynamic_cast<KernelQLearner*>(fido::learner_from_bytes(kernel.to_bytes()).get()), nullptr);
+
+  auto bytes = kernel.to_bytes();
+  bytes[12] = 9;  // the kind
+  try {
+    fido::learner_from_bytes(bytes, "robot.fido");
+    ADD_FAILURE() << "an unknown kind loaded";
+  } catch (const fido::ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("robot.fido"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(fido::load_learner(dir.path() / "missing.fido"), fido::ModelError);
+}
+
+TEST(KernelQLearner, MemoryBoundGrowsWithTheMemory) {
+  KernelQLearnerConfig c = small_config();
+  c.memory_capacity = 64;
+  const std::size_t small = fido::memory_bound(c);
+  c.memory_capacity = 256;
+  const std::size_t large = fido::memory_bound(c);
+  // Three capacity^2 matrices dominate: 4x the points, about 16x the bytes.
+  EXPECT_GT(large, 10 * small);
+  EXPECT_GT(small, 3 * 64 * 64 * sizeof(double));
+  c.memory_capacity = 0;
+  EXPECT_THROW(fido::memory_bound(c), std::invalid_argument);
+}
+
+}  // namespace

@@ -1,0 +1,55 @@
+// The kernel learner on the benchmark's five simulated tasks (docs/benchmark.md), by the
+// benchmark's own protocol (bench::run_one), over 40 fixed seeds each: every task is solved on
+// nearly every seed, within bars looser than the 400-run bounds of the README (a 40-run median
+// moves by several rewards between seed sets).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fido/bench/run.h"
+#include "fido/kernel_q_learner.h"
+#include "fido/sim/task.h"
+
+namespace {
+
+struct Outcome {
+  std::size_t solved = 0;
+  std::size_t median = 0;  // of solved-or-cap iterations
+};
+
+Outcome run_task(const std::string& name, std::size_t runs) {
+  std::vector<std::size_t> iterations;
+  Outcome out;
+  for (std::uint64_t seed = 1; seed <= runs; ++seed) {
+    auto task = fido::sim::make_task(name);
+    fido::KernelQLearnerConfig c;
+    c.state_dims = task->spec().state_dims;
+    c.action_min = task->spec().action_min;
+    c.action_max = task->spec().action_max;
+    c.seed = seed;
+    fido::KernelQLearner learner(c);
+    const auto result = fido::bench::run_one(*task, learner, 500, seed);
+    out.solved += result.iterations.has_value();
+    iterations.push_back(result.iterations.value_or(501));
+  }
+  std::sort(iterations.begin(), iterations.end());
+  out.median = iterations[(iterations.size() - 1) / 2];
+  return out;
+}
+
+void expect_learns(const std::string& name, std::size_t min_solved, std::size_t max_median) {
+  const Outcome o = run_task(name, 40);
+  EXPECT_GE(o.solved, min_solved) << name;
+  EXPECT_LE(o.median, max_median) << name << ": median rewards to solve";
+}
+
+TEST(KernelLearning, Flash) { expect_learns("flash", 39, 12); }
+TEST(KernelLearning, Float) { expect_learns("float", 39, 12); }
+TEST(KernelLearning, Drive) { expect_learns("drive", 39, 14); }
+TEST(KernelLearning, Line) { expect_learns("line", 38, 80); }
+TEST(KernelLearning, NoisyLine) { expect_learns("noisy-line", 38, 80); }
+
+}  // namespace

@@ -1,0 +1,264 @@
+// The kernel learner's model parts: the combined kernel, the transition model against a dense
+// Gaussian process, the action searches (a finite-difference check of the gradient they climb) and
+// the hyperparameter search against brute force.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <Eigen/Eigenvalues>
+
+#include "fido/rng.h"
+#include "rl/kernel/action_search.h"
+#include "rl/kernel/combined_kernel.h"
+#include "rl/kernel/hyperparameter_search.h"
+#include "rl/kernel/transition_model.h"
+
+namespace fido::rl::kernel {
+namespace {
+
+const KernelShape kShape{2, 2, 1.0, 0.1};  // 2 state and 2 action dimensions
+const Hyperparameters kH{0.5, 0.8, 0.1, 0.03, 2};
+
+std::vector<double> random_point(Rng& rng, std::size_t dims) {
+  std::vector<double> x(dims);
+  for (double& v : x) v = rng.uniform(-1, 1);
+  return x;
+}
+
+// The model after `count` random points with targets from a smooth function.
+TransitionModel filled_model(std::size_t capacity, std::size_t count, std::uint64_t seed) {
+  TransitionModel model(kShape, capacity, kH);
+  Rng rng(seed);
+  for (std::size_t i = 0; i < count; ++i) {
+    const auto x = random_point(rng, 4);
+    const auto next = random_point(rng, 2);
+    model.add(x, 0.0, next, std::sin(2 * x[0]) * x[2] - 0.5 * (x[3] - 0.3) * (x[3] - 0.3));
+  }
+  model.update_alpha();
+  return model;
+}
+
+TEST(CombinedKernel, MatchesItsFormula) {
+  const double x[] = {0.2, -0.4, 0.5, -1.0};
+  const double y[] = {-0.1, 0.3, 0.1, 0.7};
+  const double ds = 0.09 + 0.49, da = 0.16 + 2.89, dot = -0.02 - 0.12, uu = 0.05 - 0.7;
+  const double p = (1 + dot) * (1 + dot);
+  const double expected = std::exp(-ds / (2 * 0.25) - da / (2 * 0.64)) + 0.1 * (p + (p - 1 + 0.1) * uu);
+  EXPECT_NEAR(kernel(kShape, kH, x, y), expected, 1e-14);
+  EXPECT_DOUBLE_EQ(kernel(kShape, kH, x, y), kernel(kShape, kH, y, x));
+  EXPECT_DOUBLE_EQ(polynomial(0.5, 3), 3.375);
+}
+
+TEST(CombinedKernel, GramMatricesArePositiveDefinite) {
+  Rng rng(7);
+  for (std::size_t degree : {1, 2, 3}) {
+    Hyperparameters h = kH;
+    h.state_degree = degree;
+    Eigen::MatrixXd k(40, 40);
+    std::vector<std::vector<double>> xs;
+    for (int i = 0; i < 40; ++i) xs.push_back(random_point(rng, 4));
+    for (int i = 0; i < 40; ++i) {
+      for (int j = 0; j < 40; ++j) k(i, j) = kernel(kShape, h, xs[i].data(), xs[j].data());
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(k);
+    EXPECT_GT(eig.eigenvalues().minCoeff(), -1e-9) << "degree " << degree;
+  }
+}
+
+TEST(TransitionModel, MatchesADenseGaussianProcessAfterPointsLeave) {
+  // Capacity 25, 60 points: 35 have left through the downdate.
+  const TransitionModel model = filled_model(25, 60, 11);
+  ASSERT_EQ(model.size(), 25u);
+  const auto inputs = model.inputs();
+  Eigen::MatrixXd a(25, 25);
+  for (int i = 0; i < 25; ++i) {
+    for (int j = 0; j < 25; ++j) a(i, j) = kernel(kShape, kH, inputs.col(i).data(), inputs.col(j).data());
+  }
+  a.diagonal().array() += kH.noise_variance;
+  const Eigen::LLT<Eigen::MatrixXd> llt(a);
+  const Eigen::VectorXd alpha = llt.solve(Eigen::VectorXd(model.targets()));
+  Rng rng(12);
+  for (int t = 0; t < 10; ++t) {
+    const auto x = random_point(rng, 4);
+    Eigen::VectorXd k(25);
+    for (int i = 0; i < 25; ++i) k(i) = kernel(kShape, kH, inputs.col(i).data(), x.data());
+    EXPECT_NEAR(model.mean(x.data()), k.dot(alpha), 1e-9);
+    const double variance = kernel(kShape, kH, x.data(), x.data()) - k.dot(llt.solve(k));
+    EXPECT_NEAR(model.variance(x.data()), variance, 1e-9);
+  }
+}
+
+TEST(TransitionModel, KeepsTheNewestAndRefactors) {
+  TransitionModel model = filled_model(30, 20, 13);
+  const std::vector<double> newest(model.input(19), model.input(19) + 4);
+  model.keep_newest(5);
+  ASSERT_EQ(model.size(), 5u);
+  EXPECT_EQ(std::vector<double>(model.input(4), model.input(4) + 4), newest);
+  model.update_alpha();
+  // The posterior at a stored input is close to its target (noise 0.03).
+  EXPECT_NEAR(model.mean(model.input(4)), model.target(4), 0.2);
+  model.keep_newest(0);  // at least one stays
+  EXPECT_EQ(model.size(), 1u);
+}
+
+TEST(TransitionModel, DuplicatePointsStillFactor) {
+  TransitionModel model(kShape, 10, kH);
+  const std::vector<double> x = {0.1, 0.2, 0.3, 0.4}, next = {0, 0};
+  for (int i = 0; i < 10; ++i) model.add(x, 1.0, next, 1.0);
+  model.update_alpha();
+  EXPECT_TRUE(std::isfinite(model.mean(x.data())));
+  EXPECT_NEAR(model.mean(x.data()), 1.0, 0.1);
+}
+
+TEST(ActionSearch, GradientMatchesFiniteDifferences) {
+  const TransitionModel model = filled_model(40, 40, 21);
+  ActionSearch search(kShape, 40, 32);
+  Rng rng(22);
+  Eigen::VectorXd gradient, ignored;
+  for (int t = 0; t < 10; ++t) {
+    const auto s = random_point(rng, 2);
+    const auto u = random_point(rng, 2);
+    search.mean_and_gradient(model, s, u, gradient);
+    for (int d = 0; d < 2; ++d) {
+      auto up = u, down = u;
+      up[d] += 1e-6;
+      down[d] -= 1e-6;
+      const double numeric =
+          (search.mean_and_gradient(model, s, up, ignored) - search.mean_and_gradient(model, s, down, ignored)) / 2e-6;
+      EXPECT_NEAR(gradient(d), numeric, 1e-6 * std::max(1.0, std::abs(numeric))) << t << " " << d;
+    }
+    // And the mean is the model's.
+    std::vector<double> x = {s[0], s[1], u[0], u[1]};
+    EXPECT_NEAR(search.mean_and_gradient(model, s, u, ignored), model.mean(x.data()), 1e-12);
+  }
+}
+
+TEST(ActionSearch, GreedyFindsTheMaximumOfTheMean) {
+  const TransitionModel model = filled_model(60, 60, 31);
+  ActionSearch search(kShape, 60, 32);
+  Rng rng(32);
+  for (int t = 0; t < 5; ++t) {
+    const auto s = random_point(rng, 2);
+    std::vector<double> u(2);
+    const double best = search.greedy(model, s, u);
+    // Brute force on a fine grid: the search is within a small margin of it, and says truly what
+    // the mean is at its answer.
+    double brute = -1e300;
+    for (int i = 0; i <= 100; ++i) {
+      for (int j = 0; j <= 100; ++j) {
+        const std::vector<double> x = {s[0], s[1], -1 + 0.02 * i, -1 + 0.02 * j};
+        brute = std::max(brute, model.mean(x.data()));
+      }
+    }
+    const std::vector<double> x = {s[0], s[1], u[0], u[1]};
+    EXPECT_NEAR(best, model.mean(x.data()), 1e-9);
+    EXPECT_GT(best, brute - 0.02 * std::max(1.0, std::abs(brute))) << t;
+    EXPECT_LE(std::abs(u[0]), 1.0);
+    EXPECT_LE(std::abs(u[1]), 1.0);
+  }
+}
+
+TEST(ActionSearch, OptimismGoesWhereTheModelHasNotBeen) {
+  // Every point at u = (-1, -1) with target 0: the mean is ~0 everywhere nearby, so the optimistic
+  // action is far from the explored corner, and the greedy one has no reason to be.
+  TransitionModel model(kShape, 20, kH);
+  const std::vector<double> next = {0, 0};
+  for (int i = 0; i < 20; ++i) model.add(std::vector<double>{0.0, 0.0, -1.0, -1.0}, 0.0, next, 0.0);
+  model.update_alpha();
+  ActionSearch search(kShape, 20, 32);
+  Rng rng(41);
+  std::vector<double> u(2);
+  const double ratio = search.optimistic(model, std::vector<double>{0.0, 0.0}, 1.0, rng, u);
+  EXPECT_GT(std::hypot(u[0] + 1, u[1] + 1), 1.5) << u[0] << ", " << u[1];
+  EXPECT_GT(ratio, 0.5);
+  EXPECT_LE(ratio, 1.0);
+}
+
+TEST(ActionSearch, GridLevels) {
+  EXPECT_EQ(grid_levels(32, 1), 32u);
+  EXPECT_EQ(grid_levels(32, 2), 5u);
+  EXPECT_EQ(grid_levels(32, 3), 3u);
+  EXPECT_EQ(grid_levels(4, 2), 2u);
+  EXPECT_EQ(grid_levels(4096, 12), 2u);
+}
+
+HyperparameterAxes test_axes() {
+  return {{0.2, 0.5, 1.0, 2.0}, {0.4, 0.8, 1.6}, {0.0, 0.1, 1.0}, {0.01, 0.1}, {1, 2}, 0.7, 0.0};
+}
+
+TEST(HyperparameterSearch, LogPosteriorIsTheGaussianLogLikelihood) {
+  const TransitionModel model = filled_model(20, 20, 51);
+  HyperparameterAxes axes = test_axes();
+  Eigen::MatrixXd gram(20, 20);
+  Eigen::VectorXd scratch(20);
+  const double lp = log_posterior(kShape, axes, kH, model.inputs(), model.targets(), gram, scratch);
+  Eigen::MatrixXd a(20, 20);
+  for (int i = 0; i < 20; ++i) {
+    for (int j = 0; j < 20; ++j) a(i, j) = kernel(kShape, kH, model.input(i), model.input(j));
+  }
+  a.diagonal().array() += kH.noise_variance;
+  const Eigen::VectorXd y = model.targets();
+  const double direct = -0.5 * y.dot(a.llt().solve(y)) - 0.5 * std::log(a.determinant()) -
+                        10 * std::log(2 * std::numbers::pi);
+  EXPECT_NEAR(lp, direct, 1e-8);
+  axes.state_length_prior_width = 0.5;
+  const double with_prior = log_posterior(kShape, axes, kH, model.inputs(), model.targets(), gram, scratch);
+  const double g = std::log(0.5 / 0.7) / 0.5;
+  EXPECT_NEAR(with_prior, direct - 0.5 * g * g, 1e-8);
+}
+
+TEST(HyperparameterSearch, ClimbsToTheBestGridPoint) {
+  // A small memory (one sweep per step): repeated steps on fixed data end at a grid point no
+  // neighbour beats, and on this smooth problem that is the brute-force optimum.
+  const TransitionModel model = filled_model(30, 30, 61);
+  HyperparameterSearch search(kShape, test_axes(), 30);
+  for (int i = 0; i < 30; ++i) search.step(model);
+  Eigen::MatrixXd gram(30, 30);
+  Eigen::VectorXd scratch(30);
+  const HyperparameterAxes axes = test_axes();
+  double best = -1e300;
+  GridIndex best_index{};
+  for (std::size_t a = 0; a < 4; ++a) {
+    for (std::size_t b = 0; b < 3; ++b) {
+      for (std::size_t c = 0; c < 3; ++c) {
+        for (std::size_t d = 0; d < 2; ++d) {
+          for (std::size_t e = 0; e < 2; ++e) {
+            const GridIndex index{a, b, c, d, e};
+            const double lp = log_posterior(kShape, axes, axes.at(index), model.inputs(), model.targets(), gram, scratch);
+            if (lp > best) {
+              best = lp;
+              best_index = index;
+            }
+          }
+        }
+      }
+    }
+  }
+  const double found =
+      log_posterior(kShape, axes, search.current(), model.inputs(), model.targets(), gram, scratch);
+  EXPECT_GE(found, best - 1e-9 - 0.02 * std::abs(best)) << "found a local optimum far below the best";
+  EXPECT_EQ(search.step(model), false) << "a further step must not move";
+}
+
+TEST(HyperparameterSearch, ALargeMemoryScoresOneCandidatePerStep) {
+  const TransitionModel model = filled_model(60, 60, 71);
+  HyperparameterSearch search(kShape, test_axes(), 60);
+  ASSERT_TRUE(search.step(model) == false);
+  const std::size_t candidates = search.sweep().candidates.size();
+  ASSERT_GT(candidates, 2u);
+  EXPECT_EQ(search.sweep().scores.size(), 1u);
+  EXPECT_EQ(search.sweep().points, 60u);
+  for (std::size_t i = 2; i < candidates; ++i) {
+    search.step(model);
+    EXPECT_EQ(search.sweep().scores.size(), i);
+  }
+  search.step(model);  // the last candidate: the sweep ends
+  EXPECT_TRUE(search.sweep().candidates.empty());
+}
+
+}  // namespace
+}  // namespace fido::rl::kernel
