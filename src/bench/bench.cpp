@@ -93,6 +93,11 @@ void BenchConfig::validate() const {
   if (tasks.empty()) throw std::invalid_argument("BenchConfig: tasks is empty");
   if (learners.empty()) throw std::invalid_argument("BenchConfig: learners is empty");
   for (std::size_t i = 0; i < learners.size(); ++i) {
+    try {
+      check_spec(learners[i]);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("BenchConfig: ") + e.what());
+    }
     for (std::size_t j = 0; j < i; ++j) {
       if (learners[i] == learners[j]) {
         throw std::invalid_argument("BenchConfig: learner " + learner_name(learners[i]) +

@@ -1,5 +1,6 @@
 #include "fido/bench/learners.h"
 
+#include <algorithm>
 #include <array>
 #include <sstream>
 #include <stdexcept>
@@ -7,8 +8,27 @@
 namespace fido::bench {
 namespace {
 
-constexpr std::array kAblations = {Ablation::replay, Ablation::temperature, Ablation::architecture,
-                                   Ablation::spread, Ablation::adadelta};
+constexpr std::array kFidoAblations = {Ablation::replay, Ablation::temperature,
+                                       Ablation::architecture, Ablation::spread,
+                                       Ablation::adadelta};
+
+// The table of kinds: one entry per LearnerKind, in the order of `--learner all`.
+constexpr std::array kLearnerKinds = {
+    LearnerKindInfo{LearnerKind::fido, "fido", "Fido", kFidoAblations},
+    LearnerKindInfo{LearnerKind::discrete, "discrete", "discrete Q-learning", {}},
+};
+
+std::string valid_learner_words() {
+  std::string words = "all";
+  for (const auto& info : kLearnerKinds) words += ", " + std::string(info.name);
+  return words + ", both";
+}
+
+std::string_view trim(std::string_view text) {
+  while (!text.empty() && text.front() == ' ') text.remove_prefix(1);
+  while (!text.empty() && text.back() == ' ') text.remove_suffix(1);
+  return text;
+}
 
 std::string_view trainer_kind_name(nn::TrainerKind kind) {
   switch (kind) {
@@ -21,7 +41,59 @@ std::string_view trainer_kind_name(nn::TrainerKind kind) {
 
 }  // namespace
 
-std::span<const Ablation> all_ablations() { return kAblations; }
+std::span<const LearnerKindInfo> learner_kinds() { return kLearnerKinds; }
+
+const LearnerKindInfo& kind_info(LearnerKind kind) {
+  for (const auto& info : kLearnerKinds) {
+    if (info.kind == kind) return info;
+  }
+  throw std::invalid_argument("kind_info: learner kind " +
+                              std::to_string(static_cast<int>(kind)) +
+                              " is not in the table of kinds");
+}
+
+std::string_view kind_name(LearnerKind kind) { return kind_info(kind).name; }
+
+std::span<const Ablation> ablations_of(LearnerKind kind) { return kind_info(kind).ablations; }
+
+std::span<const Ablation> all_ablations() { return ablations_of(LearnerKind::fido); }
+
+std::vector<LearnerKind> parse_learner_kinds(std::string_view text) {
+  std::vector<LearnerKind> kinds;
+  auto add = [&kinds](LearnerKind kind) {
+    if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end()) kinds.push_back(kind);
+  };
+  bool all = false;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = text.find(',', start);
+    const std::string_view word =
+        trim(text.substr(start, comma == std::string_view::npos ? comma : comma - start));
+    if (word == "all") {
+      all = true;
+    } else if (word == "both") {
+      add(LearnerKind::fido);
+      add(LearnerKind::discrete);
+    } else {
+      const auto* info = std::find_if(kLearnerKinds.begin(), kLearnerKinds.end(),
+                                      [word](const LearnerKindInfo& i) { return i.name == word; });
+      if (info == kLearnerKinds.end()) {
+        throw std::invalid_argument(
+            (word.empty() ? std::string("empty learner name in '") + std::string(text) + "'"
+                          : "unknown learner '" + std::string(word) + "'") +
+            " (valid: " + valid_learner_words() + ", or a comma list of them)");
+      }
+      add(info->kind);
+    }
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  if (all) {
+    kinds.clear();
+    for (const auto& info : kLearnerKinds) kinds.push_back(info.kind);
+  }
+  return kinds;
+}
 
 std::string_view ablation_name(Ablation ablation) {
   switch (ablation) {
@@ -48,10 +120,21 @@ std::string_view ablation_description(Ablation ablation) {
 }
 
 std::string learner_name(const LearnerSpec& spec) {
-  if (spec.kind == LearnerKind::discrete) return "discrete";
-  if (spec.ablation == Ablation::none) return "fido";
-  if (spec.ablation == Ablation::adadelta) return "fido-adadelta";
-  return "fido-no-" + std::string(ablation_name(spec.ablation));
+  const std::string kind(kind_name(spec.kind));
+  if (spec.ablation == Ablation::none) return kind;
+  // adadelta swaps the trainer rather than switching a mechanism off.
+  if (spec.ablation == Ablation::adadelta) return kind + "-adadelta";
+  return kind + "-no-" + std::string(ablation_name(spec.ablation));
+}
+
+void check_spec(const LearnerSpec& spec) {
+  if (spec.ablation == Ablation::none) return;
+  const auto ablations = ablations_of(spec.kind);
+  if (std::find(ablations.begin(), ablations.end(), spec.ablation) == ablations.end()) {
+    throw std::invalid_argument("learner " + std::string(kind_name(spec.kind)) +
+                                " has no ablation '" +
+                                std::string(ablation_name(spec.ablation)) + "'");
+  }
 }
 
 ControlSystemConfig fido_config(const sim::TaskSpec& task, Ablation ablation, std::uint64_t seed) {
@@ -87,13 +170,14 @@ DiscreteQLearnerConfig discrete_config(const sim::TaskSpec& task, std::uint64_t 
 
 std::unique_ptr<Learner> make_learner(const LearnerSpec& spec, const sim::TaskSpec& task,
                                       std::uint64_t seed) {
-  if (spec.kind == LearnerKind::discrete) {
-    if (spec.ablation != Ablation::none) {
-      throw std::invalid_argument("make_learner: ablations apply to fido only, not discrete");
-    }
-    return std::make_unique<DiscreteQLearner>(discrete_config(task, seed));
+  check_spec(spec);
+  switch (spec.kind) {
+    case LearnerKind::fido:
+      return std::make_unique<ControlSystem>(fido_config(task, spec.ablation, seed));
+    case LearnerKind::discrete:
+      return std::make_unique<DiscreteQLearner>(discrete_config(task, seed));
   }
-  return std::make_unique<ControlSystem>(fido_config(task, spec.ablation, seed));
+  throw std::invalid_argument("make_learner: unknown learner kind");
 }
 
 std::string discrete_settings_text() {

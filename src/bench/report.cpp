@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 #include <vector>
 
 #include "fido/bench/learners.h"
@@ -133,6 +134,12 @@ nlohmann::ordered_json discrete_settings_json() {
   return j;
 }
 
+nlohmann::ordered_json optional_json(const std::optional<double>& value) {
+  return value ? nlohmann::ordered_json(round_3(*value)) : nlohmann::ordered_json(nullptr);
+}
+
+nlohmann::ordered_json comparison_json(const BenchResult& result, const LearnerSpec& spec);
+
 std::string xml_escape(std::string_view text) {
   std::string out;
   for (char c : text) {
@@ -233,34 +240,142 @@ std::string pretraining_text(const PairSummary& s, std::size_t cap) {
          " rewards, not counted).";
 }
 
-std::string comparison_table(const BenchResult& result) {
-  const std::string fido = learner_name({LearnerKind::fido, Ablation::none});
-  const std::string discrete = learner_name({LearnerKind::discrete, Ablation::none});
-  std::vector<Row> rows;
-  for (const auto& task : result.tasks) {
-    const PairSummary* f = result.find(task, fido);
-    const PairSummary* d = result.find(task, discrete);
-    if (f == nullptr || d == nullptr) continue;
-    rows.push_back({task, format_median(f->median_iterations, result.cap),
-                    format_median(d->median_iterations, result.cap),
-                    format_ratio(f->median_iterations, d->median_iterations, result.cap)});
+std::optional<double> geometric_mean(std::span<const double> ratios) {
+  if (ratios.empty()) return std::nullopt;
+  double log_sum = 0.0;
+  for (double r : ratios) {
+    if (!std::isfinite(r) || r <= 0.0) {
+      throw std::invalid_argument("geometric_mean: ratio " + printf_string("%g", r) +
+                                  " is not finite and > 0");
+    }
+    log_sum += std::log(r);
   }
-  if (rows.empty()) return "";
-  return render_table(
-      "Table 2: Fido vs discrete Q-learning, median learning iterations (" + setup_line(result) +
-          ")",
-      {"Task", "Fido", "Discrete", "Ratio (discrete / Fido)"}, rows,
-      "\"> " + std::to_string(result.cap) +
-          "\": more than half of the runs unsolved within the cap; the ratio is then a bound.");
+  return std::exp(log_sum / static_cast<double>(ratios.size()));
 }
 
-std::string ablation_table(const BenchResult& result) {
+std::optional<double> ComparisonRow::ratio() const {
+  if (!learner_median || !baseline_median) return std::nullopt;
+  return static_cast<double>(*baseline_median) / static_cast<double>(*learner_median);
+}
+
+Comparison compare_with_baseline(const BenchResult& result, const LearnerSpec& learner) {
+  const std::string baseline = learner_name({kBaselineKind});
+  Comparison c;
+  c.learner = learner;
+  std::vector<double> ratios;
+  for (const auto& task : result.tasks) {
+    const PairSummary* l = result.find(task, learner_name(learner));
+    const PairSummary* b = result.find(task, baseline);
+    if (l == nullptr || b == nullptr) continue;
+    c.rows.push_back({task, l->median_iterations, b->median_iterations});
+    if (const auto ratio = c.rows.back().ratio()) {
+      ratios.push_back(*ratio);
+      c.in_mean.push_back(task);
+    } else {
+      c.left_out.push_back(task);
+    }
+  }
+  c.geometric_mean = geometric_mean(ratios);
+  return c;
+}
+
+std::vector<LearnerSpec> compared_learners(const BenchResult& result) {
+  std::vector<LearnerSpec> learners;
+  if (!has_learner(result, {kBaselineKind})) return learners;
+  for (const auto& spec : result.learners) {
+    if (spec.ablation == Ablation::none && spec.kind != kBaselineKind) learners.push_back(spec);
+  }
+  return learners;
+}
+
+std::string comparison_table(const BenchResult& result) {
+  const std::vector<LearnerSpec> learners = compared_learners(result);
+  return comparison_table(result, learners);
+}
+
+std::string comparison_table(const BenchResult& result, std::span<const LearnerSpec> learners) {
+  const std::string baseline = learner_name({kBaselineKind});
+  std::vector<Comparison> comparisons;
+  for (const auto& spec : learners) {
+    Comparison c = compare_with_baseline(result, spec);
+    if (!c.rows.empty()) comparisons.push_back(std::move(c));
+  }
+  if (comparisons.empty()) return "";
+
+  Row header = {"Task"};
+  for (const auto& c : comparisons) header.push_back(learner_name(c.learner));
+  header.push_back(baseline);
+  for (const auto& c : comparisons) {
+    header.push_back(baseline + " / " + learner_name(c.learner));
+  }
+  std::vector<Row> rows;
+  for (const auto& task : result.tasks) {
+    const PairSummary* b = result.find(task, baseline);
+    if (b == nullptr) continue;
+    Row medians = {task}, ratios;
+    bool any = false;
+    for (const auto& c : comparisons) {
+      const auto row = std::find_if(c.rows.begin(), c.rows.end(),
+                                    [&task](const ComparisonRow& r) { return r.task == task; });
+      if (row == c.rows.end()) {
+        medians.push_back("");
+        ratios.push_back("");
+        continue;
+      }
+      any = true;
+      medians.push_back(format_median(row->learner_median, result.cap));
+      ratios.push_back(format_ratio(row->learner_median, row->baseline_median, result.cap) +
+                       (row->ratio() ? "" : " *"));
+    }
+    if (!any) continue;
+    medians.push_back(format_median(b->median_iterations, result.cap));
+    medians.insert(medians.end(), ratios.begin(), ratios.end());
+    rows.push_back(std::move(medians));
+  }
+  Row mean_row = {"geometric mean"};
+  mean_row.resize(comparisons.size() + 2);
+  std::string left_out;
+  for (const auto& c : comparisons) {
+    const std::string of = std::to_string(c.in_mean.size()) + " of " +
+                           std::to_string(c.rows.size()) + " tasks";
+    mean_row.push_back(
+        (c.geometric_mean ? printf_string("%.1f", *c.geometric_mean) : std::string("n/a")) +
+        " (" + of + ")");
+    if (!c.left_out.empty()) {
+      std::string tasks;
+      for (std::size_t i = 0; i < c.left_out.size(); ++i) {
+        tasks += (i ? ", " : "") + c.left_out[i];
+      }
+      left_out += "\n* Left out of " + learner_name(c.learner) + "'s geometric mean: " + tasks +
+                  " (a median undefined, so the ratio is only a bound).";
+    }
+  }
+  rows.push_back(std::move(mean_row));
+
+  std::string titles;
+  for (std::size_t i = 0; i < comparisons.size(); ++i) {
+    const LearnerSpec& spec = comparisons[i].learner;
+    titles += (i == 0 ? "" : i + 1 == comparisons.size() ? " and " : ", ") +
+              (spec.ablation == Ablation::none ? std::string(kind_info(spec.kind).title)
+                                               : learner_name(spec));
+  }
+  return render_table(
+      "Table 2: " + titles + " vs " + std::string(kind_info(kBaselineKind).title) +
+          ", median learning iterations (" + setup_line(result) + ")",
+      header, rows,
+      "\"> " + std::to_string(result.cap) +
+          "\": more than half of the runs unsolved within the cap; the ratio is then a bound. "
+          "The geometric mean is over the tasks where both medians are defined." +
+          left_out);
+}
+
+std::string ablation_table(const BenchResult& result, LearnerKind kind) {
   std::vector<LearnerSpec> columns;
-  const LearnerSpec fido{LearnerKind::fido, Ablation::none};
-  if (has_learner(result, fido)) columns.push_back(fido);
+  const LearnerSpec plain{kind, Ablation::none};
+  if (has_learner(result, plain)) columns.push_back(plain);
   bool any_ablation = false;
-  for (Ablation a : all_ablations()) {
-    const LearnerSpec spec{LearnerKind::fido, a};
+  for (Ablation a : ablations_of(kind)) {
+    const LearnerSpec spec{kind, a};
     if (has_learner(result, spec)) {
       columns.push_back(spec);
       any_ablation = true;
@@ -285,8 +400,19 @@ std::string ablation_table(const BenchResult& result) {
     footer += (i ? "; " : "") + learner_name(columns[i]) + ": " +
               std::string(ablation_description(columns[i].ablation));
   }
-  return render_table("Ablations: Fido with one mechanism switched off (" + setup_line(result) + ")",
+  return render_table("Ablations: " + std::string(kind_info(kind).title) +
+                          " with one mechanism switched off (" + setup_line(result) + ")",
                       header, rows, footer + ".");
+}
+
+std::string ablation_table(const BenchResult& result) {
+  std::string out;
+  for (const auto& info : learner_kinds()) {
+    const std::string table = ablation_table(result, info.kind);
+    if (table.empty()) continue;
+    out += (out.empty() ? "" : "\n") + table;
+  }
+  return out;
 }
 
 std::string report_text(const BenchResult& result) {
@@ -311,6 +437,29 @@ std::string report_text(const BenchResult& result) {
   return out;
 }
 
+namespace {
+
+nlohmann::ordered_json comparison_json(const BenchResult& result, const LearnerSpec& spec) {
+  const Comparison c = compare_with_baseline(result, spec);
+  nlohmann::ordered_json j;
+  j["learner"] = learner_name(spec);
+  j["baseline"] = learner_name({kBaselineKind});
+  auto tasks = nlohmann::ordered_json::array();
+  for (const auto& row : c.rows) {
+    tasks.push_back({{"task", row.task},
+                     {"learner_median", optional_json(row.learner_median)},
+                     {"baseline_median", optional_json(row.baseline_median)},
+                     {"ratio", optional_json(row.ratio())}});
+  }
+  j["tasks"] = std::move(tasks);
+  j["geometric_mean"] = optional_json(c.geometric_mean);
+  j["in_mean"] = c.in_mean;
+  j["left_out"] = c.left_out;
+  return j;
+}
+
+}  // namespace
+
 std::string bench_json(const BenchResult& result, int indent) {
   nlohmann::ordered_json doc;
   doc["base_seed"] = result.base_seed;
@@ -329,6 +478,7 @@ std::string bench_json(const BenchResult& result, int indent) {
     j["p99_action_us"] = round_3(s.p99_action_us);
     j["mean_train_us"] = round_3(s.mean_train_us);
     j["p99_train_us"] = round_3(s.p99_train_us);
+    j["kind"] = kind_name(s.spec.kind);
     j["ablation"] = s.spec.ablation == Ablation::none
                         ? nlohmann::ordered_json(nullptr)
                         : nlohmann::ordered_json(std::string(ablation_name(s.spec.ablation)));
@@ -342,6 +492,11 @@ std::string bench_json(const BenchResult& result, int indent) {
   doc["results"] = std::move(results);
   if (has_learner(result, {LearnerKind::discrete, Ablation::none})) {
     doc["discrete_settings"] = discrete_settings_json();
+  }
+  if (has_learner(result, {kBaselineKind})) {
+    auto comparisons = nlohmann::ordered_json::array();
+    for (const auto& spec : compared_learners(result)) comparisons.push_back(comparison_json(result, spec));
+    doc["comparison"] = std::move(comparisons);
   }
   return doc.dump(indent) + "\n";
 }

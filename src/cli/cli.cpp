@@ -27,7 +27,7 @@ namespace {
 struct BenchOptions {
   std::string suite;  // empty: the registry's first suite
   std::vector<std::string> tasks;
-  std::string learner = "both";
+  std::string learner = "all";
   std::string runs = "400";
   std::string seed = "1";
   std::string cap = "500";
@@ -97,16 +97,29 @@ std::vector<std::string> resolve_tasks(const std::vector<std::string>& requested
   return tasks;
 }
 
+// The kinds of --learner, each plain; then, with --ablate, every ablation of each of them.
 std::vector<bench::LearnerSpec> resolve_learners(const BenchOptions& options) {
+  std::vector<bench::LearnerKind> kinds;
+  try {
+    kinds = bench::parse_learner_kinds(options.learner);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--learner: ") + e.what());
+  }
   std::vector<bench::LearnerSpec> learners;
-  if (options.learner != "discrete") learners.push_back({bench::LearnerKind::fido});
-  if (options.learner != "fido") learners.push_back({bench::LearnerKind::discrete});
+  for (bench::LearnerKind kind : kinds) learners.push_back({kind});
   if (options.ablate) {
-    for (bench::Ablation a : bench::all_ablations()) {
-      learners.push_back({bench::LearnerKind::fido, a});
+    for (bench::LearnerKind kind : kinds) {
+      for (bench::Ablation a : bench::ablations_of(kind)) learners.push_back({kind, a});
     }
   }
   return learners;
+}
+
+// "fido, discrete": --learner's kind names.
+std::string learner_kind_names() {
+  std::vector<std::string> names;
+  for (const auto& info : bench::learner_kinds()) names.emplace_back(info.name);
+  return join(names, ", ");
 }
 
 // Refuses an output file whose folder does not exist before spending minutes on the runs.
@@ -212,8 +225,10 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
                         "every task of the suite; 'all': the same")
       ->delimiter(',')
       ->type_name("NAME");
-  bench_app->add_option("--learner", options.learner, "Which learners to run")
-      ->check(CLI::IsMember({"fido", "discrete", "both"}))
+  bench_app->add_option("--learner", options.learner,
+                        "Which learners to run: all, one of " + learner_kind_names() +
+                            ", or a comma list of them ('both': fido,discrete)")
+      ->type_name("NAME[,NAME...]")
       ->capture_default_str();
   CLI::Option* runs_option =
       bench_app->add_option("--runs", options.runs, "Runs per task and learner")
@@ -238,7 +253,8 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
                       "Fewer runs (" + std::to_string(kQuickRuns) +
                           " per task and learner unless --runs is given)");
   bench_app->add_flag("--ablate", options.ablate,
-                      "Also run Fido with each mechanism switched off, in an ablation table");
+                      "Also run each ablation of every learner run (Fido with one mechanism "
+                      "switched off), in an ablation table");
 
   ServeOptions serve;
   CLI::App* serve_app = app.add_subcommand(

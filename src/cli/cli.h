@@ -1,6 +1,6 @@
 // The `fido` program's command line, as a function the tests can call in-process.
 //
-//   fido bench [--suite NAME|all] [--task NAME...] [--learner fido|discrete|both] [--runs N]
+//   fido bench [--suite NAME|all] [--task NAME...] [--learner all|NAME[,NAME...]] [--runs N]
 //              [--seed S] [--cap N] [--jobs N] [--json FILE] [--plot FILE.svg] [--quick]
 //              [--ablate]
 //   fido serve [--task NAME] [--host H] [--port P] [--token T] [--model FILE] [--autosave N]
@@ -25,7 +25,7 @@ inline constexpr int kExitFailure = 1;  // the command line was fine, running it
 inline constexpr int kExitUsage = 2;    // bad command line: one line on the error stream
 
 // `--quick` runs this many runs per task × learner instead of --runs' default. Sized so that
-// `fido bench --quick` (all tasks, both learners, cap 500) ends well within 2 minutes on 2 shared
+// `fido bench --quick` (all tasks, every learner, cap 500) ends well within 2 minutes on 2 shared
 // cores: measured with the first version of the tasks, 40 runs took 6.9 s there, so 100 take
 // about 17 s, leaving room for slower learners. Change it here when the tasks' cost changes.
 inline constexpr std::size_t kQuickRuns = 100;

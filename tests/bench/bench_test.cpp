@@ -6,6 +6,8 @@
 
 #include <atomic>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "bench/fake_tasks.h"
 #include "fido/bench/learners.h"
@@ -146,6 +148,9 @@ TEST(RunBench, RejectsABadConfig) {
   c = fake_config(1);
   c.make_task = nullptr;
   EXPECT_THROW(run_bench(c), std::invalid_argument);
+  c = fake_config(1);
+  c.learners = {{LearnerKind::discrete, Ablation::replay}};  // discrete has no ablations
+  EXPECT_THROW(run_bench(c), std::invalid_argument);
 }
 
 TEST(Learners, NamesAreStable) {
@@ -154,6 +159,65 @@ TEST(Learners, NamesAreStable) {
   EXPECT_EQ(learner_name({LearnerKind::fido, Ablation::replay}), "fido-no-replay");
   EXPECT_EQ(learner_name({LearnerKind::fido, Ablation::adadelta}), "fido-adadelta");
   EXPECT_EQ(all_ablations().size(), 5u);
+}
+
+TEST(Learners, TheTableOfKindsHasEveryKindOnceWithItsName) {
+  const auto kinds = learner_kinds();
+  ASSERT_EQ(kinds.size(), 2u);
+  EXPECT_EQ(kinds[0].kind, LearnerKind::fido);
+  EXPECT_EQ(kinds[0].name, "fido");
+  EXPECT_EQ(kinds[1].kind, LearnerKind::discrete);
+  EXPECT_EQ(kinds[1].name, "discrete");
+  for (const auto& info : kinds) {
+    EXPECT_EQ(kind_name(info.kind), info.name);
+    EXPECT_EQ(learner_name({info.kind}), info.name);
+    EXPECT_FALSE(info.title.empty());
+    for (Ablation a : info.ablations) {
+      EXPECT_EQ(learner_name({info.kind, a}).rfind(std::string(info.name) + "-", 0), 0u);
+    }
+  }
+}
+
+TEST(Learners, AblationsBelongToTheirKind) {
+  const auto fido = ablations_of(LearnerKind::fido);
+  ASSERT_EQ(fido.size(), 5u);
+  EXPECT_EQ(fido[0], Ablation::replay);
+  EXPECT_EQ(fido[4], Ablation::adadelta);
+  EXPECT_TRUE(ablations_of(LearnerKind::discrete).empty());
+  EXPECT_EQ(all_ablations().data(), fido.data());
+  EXPECT_NO_THROW(check_spec({LearnerKind::fido, Ablation::temperature}));
+  EXPECT_NO_THROW(check_spec({LearnerKind::discrete}));
+  EXPECT_THROW(check_spec({LearnerKind::discrete, Ablation::temperature}),
+               std::invalid_argument);
+}
+
+TEST(Learners, ParseTakesAllOneNameOrAListAndBothForOldScripts) {
+  using Kinds = std::vector<LearnerKind>;
+  const Kinds every = {LearnerKind::fido, LearnerKind::discrete};
+  EXPECT_EQ(parse_learner_kinds("all"), every);
+  EXPECT_EQ(parse_learner_kinds("fido"), Kinds{LearnerKind::fido});
+  EXPECT_EQ(parse_learner_kinds("discrete"), Kinds{LearnerKind::discrete});
+  EXPECT_EQ(parse_learner_kinds("discrete,fido"), (Kinds{LearnerKind::discrete, LearnerKind::fido}));
+  EXPECT_EQ(parse_learner_kinds("fido, discrete,fido"), every);  // repeats dropped
+  EXPECT_EQ(parse_learner_kinds("both"), every);
+  EXPECT_EQ(parse_learner_kinds("discrete,all"), every);
+}
+
+TEST(Learners, ParseRefusesAnUnknownOrEmptyNameListingTheValidOnes) {
+  for (const char* bad : {"genius", "fido,genius", "", "fido,", ",discrete", "Fido"}) {
+    try {
+      parse_learner_kinds(bad);
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const std::invalid_argument& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find("valid: all, fido, discrete, both"), std::string::npos) << message;
+    }
+  }
+  try {
+    parse_learner_kinds("fido,genius");
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown learner 'genius'"), std::string::npos);
+  }
 }
 
 TEST(Learners, EachAblationSwitchesOffOneMechanism) {

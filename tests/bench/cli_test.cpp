@@ -67,6 +67,8 @@ TEST(Cli, BadOptionsExitTwoWithOneLineOnStderr) {
       {"bench", "--jobs", "0"},
       {"bench", "--seed", "1.5"},
       {"bench", "--learner", "genius"},
+      {"bench", "--learner", "fido,genius"},
+      {"bench", "--learner", "fido,"},
       {"bench", "--task", "nosuchtask"},
       {"bench", "--task", "copy,nosuchtask"},
       {"bench", "--task", "copy", "--json", "/nonexistent-dir-fido/x.json"},
@@ -147,6 +149,42 @@ TEST(Cli, AblateAddsOneFidoRunSetPerAblation) {
   const auto doc = nlohmann::json::parse(read_file(json));
   EXPECT_EQ(doc.at("results").size(), 2u * 6u);  // 2 tasks × (fido + 5 ablations)
   fs::remove_all(dir);
+}
+
+// The learners a command line runs, from its JSON, in order.
+std::vector<std::string> learners_run(const std::vector<std::string>& args) {
+  const fs::path dir = temp_dir();
+  std::vector<std::string> all = {"bench", "--task", "scripted", "--runs", "2", "--cap", "3",
+                                  "--json", (dir / "l.json").string()};
+  all.insert(all.end(), args.begin(), args.end());
+  const Outcome o = run_cli(all);
+  EXPECT_EQ(o.code, 0) << o.err;
+  std::vector<std::string> learners;
+  if (o.code == 0) {
+    const auto doc = nlohmann::json::parse(read_file(dir / "l.json"));
+    for (const auto& r : doc.at("results")) learners.push_back(r.at("learner"));
+  }
+  fs::remove_all(dir);
+  return learners;
+}
+
+TEST(Cli, LearnerTakesAllOneNameAListOrBoth) {
+  using Names = std::vector<std::string>;
+  EXPECT_EQ(learners_run({}), (Names{"fido", "discrete"}));  // the default is all
+  EXPECT_EQ(learners_run({"--learner", "all"}), (Names{"fido", "discrete"}));
+  EXPECT_EQ(learners_run({"--learner", "discrete"}), Names{"discrete"});
+  EXPECT_EQ(learners_run({"--learner", "discrete,fido"}), (Names{"discrete", "fido"}));
+  EXPECT_EQ(learners_run({"--learner", "both"}), (Names{"fido", "discrete"}));
+  // --ablate adds the ablations of the kinds run, and discrete has none.
+  EXPECT_EQ(learners_run({"--learner", "discrete", "--ablate"}), Names{"discrete"});
+  EXPECT_EQ(learners_run({"--learner", "discrete,fido", "--ablate"}).size(), 7u);
+}
+
+TEST(Cli, AnUnknownLearnerIsNamedWithTheValidOnes) {
+  const Outcome o = run_cli({"bench", "--learner", "fido,genius"});
+  EXPECT_EQ(o.code, fido::cli::kExitUsage);
+  EXPECT_NE(o.err.find("--learner: unknown learner 'genius'"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("valid: all, fido, discrete, both"), std::string::npos) << o.err;
 }
 
 // Two one-task suites over the fake tasks.

@@ -1,11 +1,13 @@
-// The JSON document (BENCHMARK.md "Output"), the tables' bounds for undefined medians, and the
-// SVG plot.
+// The JSON document (BENCHMARK.md "Output"), the tables' bounds for undefined medians, Table 2's
+// geometric mean, and the SVG plot.
 #include "fido/bench/report.h"
 
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "fido/bench/latency_stats.h"
 
@@ -177,6 +179,106 @@ TEST(Json, HasEveryFieldOfTheSchemaWithNullsWhenUndefined) {
   EXPECT_EQ(results[2].at("ablation"), "replay");
   EXPECT_TRUE(doc.at("discrete_settings").is_object());
   EXPECT_EQ(doc.at("discrete_settings").at("levels_per_dimension"), 5);
+}
+
+// Four tasks, one learner per median: fido's ratios (discrete / fido) are 4, 1, a bound, 16, and
+// fido-no-replay (standing in for a third learner kind) has 2, 0.5, a bound, 8.
+BenchResult ratio_result() {
+  const LatencyStats none;
+  BenchResult r;
+  r.runs = 1;
+  r.cap = 500;
+  r.tasks = {"t1", "t2", "t3", "t4"};
+  const LearnerSpec fido{LearnerKind::fido}, discrete{LearnerKind::discrete},
+      no_replay{LearnerKind::fido, Ablation::replay};
+  r.learners = {fido, no_replay, discrete};
+  const std::vector<std::optional<std::size_t>> fido_medians = {2, 10, 5, 3},
+                                                no_replay_medians = {4, 20, kUnsolved, 6},
+                                                discrete_medians = {8, 10, kUnsolved, 48};
+  for (std::size_t t = 0; t < r.tasks.size(); ++t) {
+    r.results.push_back(summarize(r.tasks[t], fido, Runs{fido_medians[t]}, 500, none, none));
+    r.results.push_back(
+        summarize(r.tasks[t], no_replay, Runs{no_replay_medians[t]}, 500, none, none));
+    r.results.push_back(
+        summarize(r.tasks[t], discrete, Runs{discrete_medians[t]}, 500, none, none));
+  }
+  return r;
+}
+
+TEST(GeometricMean, IsTheNthRootOfTheProduct) {
+  EXPECT_DOUBLE_EQ(*geometric_mean(std::vector<double>{4.0, 1.0, 16.0}), 4.0);
+  EXPECT_DOUBLE_EQ(*geometric_mean(std::vector<double>{2.5}), 2.5);
+  EXPECT_FALSE(geometric_mean(std::vector<double>{}).has_value());
+  EXPECT_THROW(geometric_mean(std::vector<double>{1.0, 0.0}), std::invalid_argument);
+}
+
+TEST(Comparison, GeometricMeanCoversTheTasksWhereBothMediansAreDefined) {
+  const BenchResult r = ratio_result();
+  const Comparison c = compare_with_baseline(r, {LearnerKind::fido});
+  ASSERT_EQ(c.rows.size(), 4u);
+  EXPECT_DOUBLE_EQ(*c.rows[0].ratio(), 4.0);
+  EXPECT_FALSE(c.rows[2].ratio().has_value());
+  EXPECT_EQ(c.in_mean, (std::vector<std::string>{"t1", "t2", "t4"}));
+  EXPECT_EQ(c.left_out, (std::vector<std::string>{"t3"}));
+  ASSERT_TRUE(c.geometric_mean.has_value());
+  EXPECT_NEAR(*c.geometric_mean, 4.0, 1e-12);
+  const Comparison second = compare_with_baseline(r, {LearnerKind::fido, Ablation::replay});
+  EXPECT_NEAR(*second.geometric_mean, 2.0, 1e-12);
+  // Only the plain kinds other than the baseline go into Table 2.
+  const auto learners = compared_learners(r);
+  ASSERT_EQ(learners.size(), 1u);
+  EXPECT_EQ(learners[0], (LearnerSpec{LearnerKind::fido}));
+}
+
+TEST(Tables, ComparisonHasAColumnPairPerLearnerAndItsGeometricMean) {
+  const BenchResult r = ratio_result();
+  const std::vector<LearnerSpec> learners = {{LearnerKind::fido},
+                                             {LearnerKind::fido, Ablation::replay}};
+  const std::string table = comparison_table(r, learners);
+  EXPECT_NE(table.find("Table 2: Fido and fido-no-replay vs discrete Q-learning"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(table.find("discrete / fido "), std::string::npos) << table;
+  EXPECT_NE(table.find("discrete / fido-no-replay"), std::string::npos) << table;
+  EXPECT_NE(table.find("geometric mean"), std::string::npos);
+  EXPECT_NE(table.find("4.0 (3 of 4 tasks)"), std::string::npos) << table;
+  EXPECT_NE(table.find("2.0 (3 of 4 tasks)"), std::string::npos) << table;
+  EXPECT_NE(table.find("> 100.0 *"), std::string::npos) << table;  // t3: 500 / 5, a bound
+  EXPECT_NE(table.find("n/a *"), std::string::npos) << table;      // t3: both undefined
+  EXPECT_NE(table.find("* Left out of fido's geometric mean: t3"), std::string::npos) << table;
+  EXPECT_NE(table.find("* Left out of fido-no-replay's geometric mean: t3"), std::string::npos);
+  EXPECT_NE(table.find("0.5"), std::string::npos);  // t2: 10 / 20
+  // The report's own Table 2 has fido alone; the ablation is in the ablation table.
+  const std::string text = report_text(r);
+  EXPECT_NE(text.find("Table 2: Fido vs discrete Q-learning"), std::string::npos) << text;
+  EXPECT_EQ(text.find("discrete / fido-no-replay"), std::string::npos);
+  EXPECT_NE(text.find("Ablations: Fido with one mechanism switched off"), std::string::npos);
+}
+
+TEST(Tables, ComparisonIsEmptyWithoutTheBaseline) {
+  BenchResult r = hardware_result();  // fido alone
+  EXPECT_EQ(comparison_table(r), "");
+  EXPECT_TRUE(compared_learners(r).empty());
+  EXPECT_FALSE(nlohmann::json::parse(bench_json(r)).contains("comparison"));
+}
+
+TEST(Json, ComparisonHasTheRatiosAndTheGeometricMean) {
+  const auto doc = nlohmann::json::parse(bench_json(ratio_result()));
+  ASSERT_EQ(doc.at("comparison").size(), 1u);
+  const auto& c = doc.at("comparison")[0];
+  EXPECT_EQ(c.at("learner"), "fido");
+  EXPECT_EQ(c.at("baseline"), "discrete");
+  ASSERT_EQ(c.at("tasks").size(), 4u);
+  EXPECT_EQ(c.at("tasks")[0].at("ratio"), 4.0);
+  EXPECT_EQ(c.at("tasks")[2].at("learner_median"), 5);
+  EXPECT_TRUE(c.at("tasks")[2].at("baseline_median").is_null());
+  EXPECT_TRUE(c.at("tasks")[2].at("ratio").is_null());
+  EXPECT_EQ(c.at("geometric_mean"), 4.0);
+  EXPECT_EQ(c.at("in_mean"), (std::vector<std::string>{"t1", "t2", "t4"}));
+  EXPECT_EQ(c.at("left_out"), (std::vector<std::string>{"t3"}));
+  EXPECT_EQ(doc.at("results")[0].at("kind"), "fido");
+  EXPECT_EQ(doc.at("results")[1].at("kind"), "fido");  // fido-no-replay
+  EXPECT_EQ(doc.at("results")[2].at("kind"), "discrete");
 }
 
 std::size_t count(const std::string& text, const std::string& what) {

@@ -34,7 +34,7 @@ struct BenchConfig {
   TaskFactory make_task;
 
   // Throws std::invalid_argument naming the bad field: empty tasks or learners, duplicate
-  // learners, runs, cap or jobs of 0, no make_task.
+  // learners, an ablation its learner kind does not have, runs, cap or jobs of 0, no make_task.
   void validate() const;
 };
 

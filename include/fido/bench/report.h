@@ -1,12 +1,14 @@
-// What `fido bench` shows: tables in the paper's layout (Table 1 per learner, Table 2 Fido vs the
-// discrete baseline), an ablation table, the JSON file of BENCHMARK.md ("Output"), and an SVG plot
-// of the learning curves.
+// What `fido bench` shows: tables in the paper's layout (Table 1 per learner, Table 2 every learner
+// vs the discrete baseline), an ablation table per learner kind, the JSON file of BENCHMARK.md
+// ("Output"), and an SVG plot of the learning curves.
 #pragma once
 
 #include <cstddef>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "fido/bench/bench.h"
 
@@ -33,18 +35,52 @@ std::string paper_table(const BenchResult& result, std::string_view table,
 // "limping-line-following: first trained on its pretraining task, which it solved in 398/400
 // runs (median 17 rewards, not counted)."; "" for a task without pretraining.
 std::string pretraining_text(const PairSummary& summary, std::size_t cap);
-// Table 2 layout: task, Fido median, discrete median, ratio. "" unless both were run.
+// The geometric mean of positive ratios; nullopt for none. Throws std::invalid_argument for a
+// ratio that is not finite and > 0.
+std::optional<double> geometric_mean(std::span<const double> ratios);
+
+// Table 2 for one learner: its median and the baseline's (kBaselineKind) per task, and the
+// geometric mean of the ratios baseline / learner over the tasks where both medians are defined.
+struct ComparisonRow {
+  std::string task;
+  std::optional<std::size_t> learner_median, baseline_median;  // nullopt: more than half unsolved
+  // baseline / learner when both medians are defined.
+  std::optional<double> ratio() const;
+};
+struct Comparison {
+  LearnerSpec learner;
+  std::vector<ComparisonRow> rows;       // the tasks where both were run, in task order
+  std::optional<double> geometric_mean;  // over in_mean; nullopt when it is empty
+  std::vector<std::string> in_mean;      // tasks whose ratio is defined
+  std::vector<std::string> left_out;     // tasks whose ratio is only a bound (or n/a)
+};
+Comparison compare_with_baseline(const BenchResult& result, const LearnerSpec& learner);
+
+// The learners Table 2 compares with the baseline: every learner kind that was run other than
+// the baseline, without ablations, in the result's order. Empty unless the baseline was run.
+std::vector<LearnerSpec> compared_learners(const BenchResult& result);
+
+// Table 2 layout: task, each learner's median, the baseline's median, and for each learner the
+// ratio baseline / learner; a last row with each ratio's geometric mean and the number of tasks
+// it covers, and a footer naming the tasks each mean leaves out. The first form compares
+// compared_learners(result); the second any learners of the result (ablations too). "" when
+// there is nothing to compare.
 std::string comparison_table(const BenchResult& result);
-// Fido's median per task next to each ablation's. "" when no ablation was run.
+std::string comparison_table(const BenchResult& result, std::span<const LearnerSpec> learners);
+// One kind's median per task next to each of its ablations'. "" when no ablation of it was run.
+std::string ablation_table(const BenchResult& result, LearnerKind kind);
+// ablation_table of every kind, in the order of learner_kinds(). "" when no ablation was run.
 std::string ablation_table(const BenchResult& result);
 // Every table that applies, then the discrete learner's settings when it was run.
 std::string report_text(const BenchResult& result);
 
-// The JSON document of BENCHMARK.md: base_seed, runs, cap, results[] with task, learner, runs,
-// solved, median_iterations, p90_iterations (null when undefined), mean/p99 action and train
-// times in µs. Each result also has "ablation" (null for none), and, for a task with pretraining,
-// "pretraining": {"solved", "median_iterations"}; when the discrete learner was run, the document
-// has "discrete_settings".
+// The JSON document of BENCHMARK.md: base_seed, runs, cap, results[] with task, learner,
+// runs, solved, median_iterations, p90_iterations (null when undefined), mean/p99 action and
+// train times in µs. Each result also has "kind" (the learner's kind name), "ablation" (null for
+// none), and, for a task with pretraining, "pretraining": {"solved", "median_iterations"}; when
+// the discrete learner was run, the document has "discrete_settings" and "comparison" (Table 2:
+// per compared learner, its tasks with both medians and the ratio, the geometric mean and the
+// tasks it covers and leaves out).
 std::string bench_json(const BenchResult& result, int indent = 2);
 
 // A self-contained SVG: share of runs solved against reward iteration, one line per
