@@ -169,6 +169,7 @@ if(FIDO_BUILD_TOOLS)
     src/bench/latency_stats.cpp
     src/bench/learners.cpp
     src/bench/report.cpp
+    src/bench/retraining.cpp
     src/bench/run.cpp
     src/bench/statistics.cpp
   )

@@ -21,6 +21,7 @@ struct PairAccumulator {
   std::vector<std::optional<std::size_t>> iterations;  // by run index
   LatencyStats action, train;
   std::vector<std::optional<std::size_t>> pretraining;  // by run index; empty without pretraining
+  std::vector<RetrainRun> retraining;  // by run index; empty without BenchConfig::retrain
 };
 
 // Work item w is run (w % runs) of pair (w / runs).
@@ -63,8 +64,18 @@ class BenchWorkers {
     if (!task) throw std::runtime_error("run_bench: make_task returned no task for " + pair.task);
     std::unique_ptr<Learner> learner = make_learner(pair.spec, task->spec(), seed);
     RunResult result = run_one(*task, *learner, config_.cap, seed);
+    std::optional<RetrainRun> retrain;
+    if (config_.retrain) {
+      std::unique_ptr<sim::Task> changed = config_.make_task(pair.task);
+      if (!changed) {
+        throw std::runtime_error("run_bench: make_task returned no task for " + pair.task);
+      }
+      retrain = retrain_after(result.iterations, *learner, std::move(changed), pair.spec,
+                              config_.cap, seed);
+    }
 
     std::lock_guard lock(mutex_);
+    if (retrain) pair.retraining[run_index] = *retrain;
     pair.iterations[run_index] = result.iterations;
     if (result.pretrained) {
       pair.pretraining.resize(config_.runs);
@@ -161,8 +172,8 @@ BenchResult run_bench(const BenchConfig& config, const ProgressCallback& progres
     if (!instance) throw std::runtime_error("run_bench: make_task returned no task for " + task);
     result.specs.push_back(instance->spec());
     for (const auto& spec : config.learners) {
-      pairs.push_back(
-          {task, spec, std::vector<std::optional<std::size_t>>(config.runs), {}, {}, {}});
+      pairs.push_back({task, spec, std::vector<std::optional<std::size_t>>(config.runs), {}, {},
+                       {}, std::vector<RetrainRun>(config.retrain ? config.runs : 0)});
     }
   }
   BenchWorkers(config, pairs, progress).run();
@@ -172,6 +183,10 @@ BenchResult run_bench(const BenchConfig& config, const ProgressCallback& progres
                                        std::move(pair.iterations), config.cap, pair.action,
                                        pair.train));
     result.results.back().pretraining_iterations = std::move(pair.pretraining);
+    if (config.retrain) {
+      result.retraining.push_back(summarize_retraining(result.results.back().task, pair.spec,
+                                                       std::move(pair.retraining)));
+    }
   }
   return result;
 }

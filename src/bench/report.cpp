@@ -139,6 +139,7 @@ nlohmann::ordered_json optional_json(const std::optional<double>& value) {
 }
 
 nlohmann::ordered_json comparison_json(const BenchResult& result, const LearnerSpec& spec);
+nlohmann::ordered_json retraining_json(const RetrainSummary& s);
 
 std::string xml_escape(std::string_view text) {
   std::string out;
@@ -415,6 +416,28 @@ std::string ablation_table(const BenchResult& result) {
   return out;
 }
 
+std::string retraining_table(const BenchResult& result) {
+  if (result.retraining.empty()) return "";
+  std::vector<Row> rows;
+  for (const auto& s : result.retraining) {
+    auto of_runs = [&s](std::size_t n) { return std::to_string(n) + "/" + std::to_string(s.runs); };
+    rows.push_back({s.task, s.learner, of_runs(s.first_solved), of_runs(s.old_policy_passes),
+                    of_runs(s.again_solved), format_median(s.median_again, result.cap),
+                    of_runs(s.fresh_solved), format_median(s.median_fresh, result.cap),
+                    format_ratio(s.median_fresh, s.median_again, result.cap)});
+  }
+  return render_table(
+      "Retraining: the task's actions mirrored after the first solve (" + setup_line(result) +
+          ")",
+      {"Task", "Learner", "Solved first", "Old policy passes", "Solved again", "Median again",
+       "Solved fresh", "Median fresh", "Again / fresh"},
+      rows,
+      "Again: the learner of the first solve, trained on with every action reflected in its box "
+      "(a' = min + max - a), iterations\ncounted from 1; a run not solved first is unsolved "
+      "again. Fresh: a new learner on the mirrored task. Old policy passes: the\nfirst solve's "
+      "greedy policy already passed the mirrored task (the mirror did not make it wrong).");
+}
+
 std::string report_text(const BenchResult& result) {
   std::string out;
   auto add = [&out](const std::string& part) {
@@ -431,6 +454,7 @@ std::string report_text(const BenchResult& result) {
   }
   add(comparison_table(result));
   add(ablation_table(result));
+  add(retraining_table(result));
   if (has_learner(result, {LearnerKind::discrete, Ablation::none})) {
     add(discrete_settings_text() + "\n");
   }
@@ -455,6 +479,27 @@ nlohmann::ordered_json comparison_json(const BenchResult& result, const LearnerS
   j["geometric_mean"] = optional_json(c.geometric_mean);
   j["in_mean"] = c.in_mean;
   j["left_out"] = c.left_out;
+  return j;
+}
+
+nlohmann::ordered_json retraining_json(const RetrainSummary& s) {
+  nlohmann::ordered_json j;
+  j["task"] = s.task;
+  j["learner"] = s.learner;
+  j["kind"] = kind_name(s.spec.kind);
+  j["change"] = "mirrored";
+  j["runs"] = s.runs;
+  j["first_solved"] = s.first_solved;
+  j["old_policy_passes"] = s.old_policy_passes;
+  j["again_solved"] = s.again_solved;
+  j["median_again"] = optional_json(s.median_again);
+  j["fresh_solved"] = s.fresh_solved;
+  j["median_fresh"] = optional_json(s.median_fresh);
+  j["ratio_again_fresh"] =
+      s.median_again && s.median_fresh
+          ? optional_json(std::optional<double>(static_cast<double>(*s.median_again) /
+                                                static_cast<double>(*s.median_fresh)))
+          : nlohmann::ordered_json(nullptr);
   return j;
 }
 
@@ -497,6 +542,11 @@ std::string bench_json(const BenchResult& result, int indent) {
     auto comparisons = nlohmann::ordered_json::array();
     for (const auto& spec : compared_learners(result)) comparisons.push_back(comparison_json(result, spec));
     doc["comparison"] = std::move(comparisons);
+  }
+  if (!result.retraining.empty()) {
+    auto retraining = nlohmann::ordered_json::array();
+    for (const auto& s : result.retraining) retraining.push_back(retraining_json(s));
+    doc["retraining"] = std::move(retraining);
   }
   return doc.dump(indent) + "\n";
 }

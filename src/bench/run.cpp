@@ -63,4 +63,10 @@ RunResult run_one(sim::Task& task, Learner& learner, std::size_t cap, std::uint6
   return result;
 }
 
+RunResult continue_run(sim::Task& task, Learner& learner, std::size_t cap, std::uint64_t seed) {
+  RunResult result;
+  result.iterations = train_until_solved(task, learner, cap, seed, &result);
+  return result;
+}
+
 }  // namespace fido::bench

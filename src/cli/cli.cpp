@@ -36,6 +36,7 @@ struct BenchOptions {
   std::string plot_file;
   bool quick = false;
   bool ablate = false;
+  bool retrain = false;
 };
 
 std::uint64_t parse_count(std::string_view option, const std::string& text, std::uint64_t min) {
@@ -152,6 +153,7 @@ bench::BenchConfig make_config(const BenchOptions& options, const CLI::Option& r
   config.jobs = options.jobs.empty() ? std::max<std::size_t>(1, env.hardware_threads)
                                      : parse_count("--jobs", options.jobs, 1);
   config.make_task = registry.make_task;
+  config.retrain = options.retrain;
   check_output_path("--json", options.json_file);
   check_output_path("--plot", options.plot_file);
   return config;
@@ -255,6 +257,9 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
   bench_app->add_flag("--ablate", options.ablate,
                       "Also run each ablation of every learner run (Fido with one mechanism "
                       "switched off), in an ablation table");
+  bench_app->add_flag("--retrain", options.retrain,
+                      "Also measure retraining: after each run's first solve, mirror the task's "
+                      "actions and count the rewards to solve it again, beside a fresh learner");
 
   ServeOptions serve;
   CLI::App* serve_app = app.add_subcommand(

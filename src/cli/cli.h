@@ -2,7 +2,7 @@
 //
 //   fido bench [--suite NAME|all] [--task NAME...] [--learner all|NAME[,NAME...]] [--runs N]
 //              [--seed S] [--cap N] [--jobs N] [--json FILE] [--plot FILE.svg] [--quick]
-//              [--ablate]
+//              [--ablate] [--retrain]
 //   fido serve [--task NAME] [--host H] [--port P] [--token T] [--model FILE] [--autosave N]
 //              [--rate HZ] [--actions-per-reward K] [--autoreward] [--mode M] [--seed S] [--no-qr]
 #pragma once

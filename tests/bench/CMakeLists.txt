@@ -3,7 +3,9 @@ fido_test(bench_run_test run_test.cpp)
 fido_test(bench_statistics_test statistics_test.cpp)
 fido_test(bench_bench_test bench_test.cpp)
 fido_test(bench_report_test report_test.cpp)
-foreach(t bench_run_test bench_statistics_test bench_bench_test bench_report_test)
+fido_test(bench_retraining_test retraining_test.cpp)
+foreach(t bench_run_test bench_statistics_test bench_bench_test bench_report_test
+          bench_retraining_test)
   target_link_libraries(${t} PRIVATE fido::bench nlohmann_json::nlohmann_json)
 endforeach()
 

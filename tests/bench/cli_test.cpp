@@ -96,7 +96,7 @@ TEST(Cli, HelpWorksForTheProgramAndTheSubcommand) {
   const Outcome bench = run_cli({"bench", "--help"});
   EXPECT_EQ(bench.code, 0);
   for (const char* option : {"--task", "--learner", "--runs", "--seed", "--cap", "--jobs",
-                             "--json", "--plot", "--quick", "--ablate"}) {
+                             "--json", "--plot", "--quick", "--ablate", "--retrain"}) {
     EXPECT_NE(bench.out.find(option), std::string::npos) << option;
   }
 }
@@ -185,6 +185,22 @@ TEST(Cli, AnUnknownLearnerIsNamedWithTheValidOnes) {
   EXPECT_EQ(o.code, fido::cli::kExitUsage);
   EXPECT_NE(o.err.find("--learner: unknown learner 'genius'"), std::string::npos) << o.err;
   EXPECT_NE(o.err.find("valid: all, fido, discrete, both"), std::string::npos) << o.err;
+}
+
+TEST(Cli, RetrainAddsTheRetrainingTableAndJson) {
+  const fs::path dir = temp_dir();
+  const std::string json = (dir / "r.json").string();
+  const Outcome o = run_cli({"bench", "--task", "scripted", "--runs", "3", "--cap", "10",
+                             "--retrain", "--json", json});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(o.out.find("Retraining"), std::string::npos) << o.out;
+  const auto doc = nlohmann::json::parse(read_file(json));
+  ASSERT_EQ(doc.at("retraining").size(), 2u);  // scripted × {fido, discrete}
+  EXPECT_EQ(doc.at("retraining")[0].at("learner"), "fido");
+  EXPECT_EQ(doc.at("retraining")[1].at("learner"), "discrete");
+  const Outcome plain = run_cli({"bench", "--task", "scripted", "--runs", "3", "--cap", "10"});
+  EXPECT_EQ(plain.out.find("Retraining"), std::string::npos);
+  fs::remove_all(dir);
 }
 
 // Two one-task suites over the fake tasks.

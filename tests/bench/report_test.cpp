@@ -1,5 +1,5 @@
 // The JSON document (BENCHMARK.md "Output"), the tables' bounds for undefined medians, Table 2's
-// geometric mean, and the SVG plot.
+// geometric mean, the retraining table, and the SVG plot.
 #include "fido/bench/report.h"
 
 #include <gtest/gtest.h>
@@ -279,6 +279,59 @@ TEST(Json, ComparisonHasTheRatiosAndTheGeometricMean) {
   EXPECT_EQ(doc.at("results")[0].at("kind"), "fido");
   EXPECT_EQ(doc.at("results")[1].at("kind"), "fido");  // fido-no-replay
   EXPECT_EQ(doc.at("results")[2].at("kind"), "discrete");
+  EXPECT_FALSE(doc.contains("retraining"));
+}
+
+BenchResult retraining_result() {
+  BenchResult r = ratio_result();
+  r.runs = 4;
+  r.retraining.push_back(summarize_retraining(
+      "t1", {LearnerKind::fido},
+      {{3, false, 10, 5}, {4, true, 1, 6}, {std::nullopt, false, std::nullopt, 7},
+       {5, false, 12, 8}}));
+  r.retraining.push_back(summarize_retraining(
+      "t1", {LearnerKind::discrete},
+      {{3, false, std::nullopt, 5}, {4, false, std::nullopt, 6},
+       {std::nullopt, false, std::nullopt, 7}, {5, false, 30, std::nullopt}}));
+  return r;
+}
+
+TEST(Tables, RetrainingShowsAgainFreshAndTheirRatio) {
+  const std::string table = retraining_table(retraining_result());
+  EXPECT_NE(table.find("Retraining: the task's actions mirrored"), std::string::npos) << table;
+  for (const char* column : {"Solved first", "Old policy passes", "Solved again", "Median again",
+                             "Solved fresh", "Median fresh", "Again / fresh"}) {
+    EXPECT_NE(table.find(column), std::string::npos) << column;
+  }
+  // fido: again {1, 10, 12, inf} -> 10, fresh {5, 6, 7, 8} -> 6, ratio 1.7; discrete: again
+  // undefined, fresh {5, 6, 7, inf} -> 6: "> 83.3".
+  EXPECT_NE(table.find("1.7"), std::string::npos) << table;
+  EXPECT_NE(table.find("> 83.3"), std::string::npos) << table;
+  EXPECT_NE(table.find("3/4"), std::string::npos);
+  EXPECT_NE(table.find("1/4"), std::string::npos);  // fido's old policy passed once
+  EXPECT_NE(report_text(retraining_result()).find("Retraining"), std::string::npos);
+  EXPECT_EQ(retraining_table(ratio_result()), "");
+  EXPECT_EQ(report_text(ratio_result()).find("Retraining"), std::string::npos);
+}
+
+TEST(Json, RetrainingHasOneObjectPerPair) {
+  const auto doc = nlohmann::json::parse(bench_json(retraining_result()));
+  ASSERT_EQ(doc.at("retraining").size(), 2u);
+  const auto& fido = doc.at("retraining")[0];
+  EXPECT_EQ(fido.at("task"), "t1");
+  EXPECT_EQ(fido.at("learner"), "fido");
+  EXPECT_EQ(fido.at("change"), "mirrored");
+  EXPECT_EQ(fido.at("runs"), 4);
+  EXPECT_EQ(fido.at("first_solved"), 3);
+  EXPECT_EQ(fido.at("old_policy_passes"), 1);
+  EXPECT_EQ(fido.at("again_solved"), 3);
+  EXPECT_EQ(fido.at("median_again"), 10);
+  EXPECT_EQ(fido.at("fresh_solved"), 4);
+  EXPECT_EQ(fido.at("median_fresh"), 6);
+  EXPECT_EQ(fido.at("ratio_again_fresh"), 1.667);
+  const auto& discrete = doc.at("retraining")[1];
+  EXPECT_TRUE(discrete.at("median_again").is_null());
+  EXPECT_TRUE(discrete.at("ratio_again_fresh").is_null());
 }
 
 std::size_t count(const std::string& text, const std::string& what) {

@@ -16,6 +16,7 @@
 
 #include "fido/bench/latency_stats.h"
 #include "fido/bench/learners.h"
+#include "fido/bench/retraining.h"
 #include "fido/sim/task.h"
 
 namespace fido::bench {
@@ -32,6 +33,10 @@ struct BenchConfig {
   std::size_t cap = 500;   // reward iterations per run
   std::size_t jobs = 1;    // worker threads
   TaskFactory make_task;
+  // Also run the retraining scenario (retraining.h) for every pair, in the same run: after the
+  // first phase, each run's learner is trained again on the mirrored task, and a fresh one too.
+  // The first-phase figures are the same with or without it.
+  bool retrain = false;
 
   // Throws std::invalid_argument naming the bad field: empty tasks or learners, duplicate
   // learners, an ablation its learner kind does not have, runs, cap or jobs of 0, no make_task.
@@ -65,6 +70,8 @@ struct BenchResult {
   std::vector<sim::TaskSpec> specs;   // each task's spec, in the order of tasks
   std::vector<LearnerSpec> learners;  // as configured
   std::vector<PairSummary> results;   // task-major: for each task, each learner
+  // With BenchConfig::retrain, the scenario's figures in the order of results; empty otherwise.
+  std::vector<RetrainSummary> retraining;
 
   // nullptr when the pair was not run.
   const PairSummary* find(std::string_view task, std::string_view learner) const;

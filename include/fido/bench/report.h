@@ -1,6 +1,6 @@
 // What `fido bench` shows: tables in the paper's layout (Table 1 per learner, Table 2 every learner
-// vs the discrete baseline), an ablation table per learner kind, the JSON file of BENCHMARK.md
-// ("Output"), and an SVG plot of the learning curves.
+// vs the discrete baseline), an ablation table per learner kind, the retraining table, the JSON
+// file of BENCHMARK.md ("Output"), and an SVG plot of the learning curves.
 #pragma once
 
 #include <cstddef>
@@ -71,6 +71,10 @@ std::string comparison_table(const BenchResult& result, std::span<const LearnerS
 std::string ablation_table(const BenchResult& result, LearnerKind kind);
 // ablation_table of every kind, in the order of learner_kinds(). "" when no ablation was run.
 std::string ablation_table(const BenchResult& result);
+// The retraining scenario (BenchResult::retraining): per task × learner, runs solved first, how
+// many old policies already passed the mirrored task, runs solved again and fresh, the medians
+// and the ratio again / fresh. "" without retraining figures.
+std::string retraining_table(const BenchResult& result);
 // Every table that applies, then the discrete learner's settings when it was run.
 std::string report_text(const BenchResult& result);
 
@@ -80,7 +84,8 @@ std::string report_text(const BenchResult& result);
 // none), and, for a task with pretraining, "pretraining": {"solved", "median_iterations"}; when
 // the discrete learner was run, the document has "discrete_settings" and "comparison" (Table 2:
 // per compared learner, its tasks with both medians and the ratio, the geometric mean and the
-// tasks it covers and leaves out).
+// tasks it covers and leaves out); with retraining figures, "retraining": one object per
+// task × learner (retraining_table's columns, medians null when undefined).
 std::string bench_json(const BenchResult& result, int indent = 2);
 
 // A self-contained SVG: share of runs solved against reward iteration, one line per

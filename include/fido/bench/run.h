@@ -36,4 +36,9 @@ struct RunResult {
 // from the task or learner propagate.
 RunResult run_one(sim::Task& task, Learner& learner, std::size_t cap, std::uint64_t seed);
 
+// run_one's counted phase for a learner that is not fresh (the retraining scenario): no
+// pretraining, whatever the task has; task.reset(seed), then the same loop, timed, with the
+// iterations counted from 1. The learner goes on from where it is. Throws as run_one does.
+RunResult continue_run(sim::Task& task, Learner& learner, std::size_t cap, std::uint64_t seed);
+
 }  // namespace fido::bench
