@@ -112,7 +112,7 @@ if(FIDO_SANITIZE)
   target_link_options(fido PUBLIC -fsanitize=address,undefined)
 endif()
 
-# --- fido::sim: the headless robot simulator and the benchmark tasks (ARCHITECTURE.md) -----------
+# --- fido::sim: the headless robot simulator and the benchmark tasks (docs/benchmark.md) ----------
 add_library(fido_sim
   src/sim/body.cpp
   src/sim/drive_task.cpp
@@ -160,7 +160,7 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/fidoConfigVersion.cmake
 install(FILES ${PROJECT_BINARY_DIR}/fidoConfig.cmake ${PROJECT_BINARY_DIR}/fidoConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fido)
 
-# --- The benchmark runner and the `fido` program (BENCHMARK.md) -------------------------------------
+# --- The benchmark runner and the `fido` program (docs/benchmark.md) ------------------------------
 if(FIDO_BUILD_TOOLS)
   find_package(nlohmann_json 3 REQUIRED)
   find_package(CLI11 CONFIG REQUIRED)

@@ -1,8 +1,8 @@
 // Fido on a microcontroller: a ControlSystem learns the paper's Flash task (set an LED's brightness
-// to the light level it senses; BENCHMARK.md) on a Cortex-M4F, inside a 64 KiB heap.
+// to the light level it senses; docs/benchmark.md) on a Cortex-M4F, inside a 64 KiB heap.
 //
-// For each of kRuns seeds it trains until the greedy policy passes BENCHMARK.md's predicate (the
-// same FlashTask and predicate as `fido bench --task flash`), then keeps training for
+// For each of kRuns seeds it trains until the greedy policy passes docs/benchmark.md's predicate
+// (the same FlashTask and predicate as `fido bench --task flash`), then keeps training for
 // kSteadyRewards more rewards so that the costs include architecture steps (every 100 rewards).
 // The architecture steps run between control steps (adapt_architecture()), not inside reward():
 // one takes several times a reward's budget, which a control loop cannot wait for.
@@ -30,7 +30,7 @@ namespace {
 
 constexpr std::size_t kHeapBudget = 64 * 1024;  // bytes: the budget of docs/small-hardware.md
 constexpr std::size_t kRuns = 10;
-constexpr std::size_t kCap = 500;            // BENCHMARK.md's iteration cap
+constexpr std::size_t kCap = 500;            // docs/benchmark.md's iteration cap
 constexpr std::size_t kSteadyRewards = 300;  // after solving: three architecture steps
 constexpr std::uint64_t kBaseSeed = 1;
 

@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """Train a learner on one of the simulator's benchmark tasks, through the Python bindings.
 
-The benchmark protocol (BENCHMARK.md): the task's taskmaster rewards every action (or the last of
-each task.actions_per_reward), and the run stops when the learner's greedy policy passes the
-task's solved predicate. A task with a pretraining_task() (limping-line-following) first trains
+The benchmark protocol (docs/benchmark.md): the task's taskmaster rewards every action (or the
+last of each task.actions_per_reward), and the run stops when the learner's greedy policy passes
+the task's solved predicate. A task with a pretraining_task() (limping-line-following) first trains
 the learner on that one, uncounted.
 
     python3 train_sim.py --task drive --runs 5

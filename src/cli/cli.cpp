@@ -209,7 +209,8 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
 
   BenchOptions options;
   CLI::App* bench_app = app.add_subcommand(
-      "bench", "Run the benchmark of BENCHMARK.md: every task x learner, many seeded runs.");
+      "bench",
+      "Run the benchmark of docs/benchmark.md: every task x learner, many seeded runs.");
   const std::vector<std::string> suites = suite_names(registry);
   if (!suites.empty()) {
     std::string suite_help = "Which suite of tasks to run: ";

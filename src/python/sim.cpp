@@ -78,7 +78,7 @@ A task is deterministic from its seed. It is not thread-safe.)");
             return t.solved(learner.learner());
           },
           py::arg("learner"),
-          "The task's solved predicate (BENCHMARK.md) on the learner's greedy policy; changes "
+          "The task's solved predicate (docs/benchmark.md) on the learner's greedy policy; changes "
           "neither.")
       .def("__repr__",
            [](const sim::Task& t) { return "<fido.sim.Task '" + t.spec().name + "'>"; });

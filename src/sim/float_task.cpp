@@ -10,7 +10,7 @@ namespace fido::sim {
 namespace {
 
 constexpr double kMaxSpeed = 30.0;          // px/step per axis
-constexpr double kRewardScale = 42.43;      // px: the largest step, 30·√2 (BENCHMARK.md)
+constexpr double kRewardScale = 42.43;      // px: the largest step, 30·√2 (docs/benchmark.md)
 constexpr int kEvaluationSteps = 60;
 
 std::array<double, 2> float_state(Vec2 robot, Vec2 target) {

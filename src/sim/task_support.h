@@ -1,5 +1,5 @@
 // Pieces the benchmark tasks share: action checks, placements, and the per-task constants of
-// BENCHMARK.md that more than one task uses. Internal to src/sim/.
+// docs/benchmark.md that more than one task uses. Internal to src/sim/.
 #pragma once
 
 #include <array>
@@ -34,7 +34,7 @@ void checked_action(std::span<const double> action, const TaskSpec& spec, const 
 }
 
 // A target uniform in the disc of kPlacementRadius around `centre`, redrawn while closer than
-// kReachDistance (BENCHMARK.md placements for float and drive).
+// kReachDistance (docs/benchmark.md placements for float and drive).
 Vec2 draw_target(Rng& rng, Vec2 centre);
 // A heading uniform in (-pi, pi].
 double draw_heading(Rng& rng);

@@ -82,8 +82,9 @@ fido::ControlSystemConfig flash_config(std::uint64_t seed) {
   return c;
 }
 
-// The peak of live bytes over construction and `rewards` steps of the Flash task (BENCHMARK.md),
-// with architecture steps every 100 rewards, greedy queries, and the learner's destruction.
+// The peak of live bytes over construction and `rewards` steps of the Flash task
+// (docs/benchmark.md), with architecture steps every 100 rewards, greedy queries, and the
+// learner's destruction.
 #if defined(FIDO_COUNTS_MALLOC)
 std::size_t measured_peak(const fido::ControlSystemConfig& config, int rewards) {
   const std::size_t before = g_live;

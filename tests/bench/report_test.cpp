@@ -1,5 +1,5 @@
-// The JSON document (BENCHMARK.md "Output"), the tables' bounds for undefined medians, Table 2's
-// geometric mean, the retraining table, and the SVG plot.
+// The JSON document (docs/benchmark.md, "Output"), the tables' bounds for undefined medians, Table
+// 2's geometric mean, the retraining table, and the SVG plot.
 #include "fido/bench/report.h"
 
 #include <gtest/gtest.h>

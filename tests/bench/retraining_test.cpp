@@ -1,4 +1,4 @@
-// The retraining scenario: the mirrored task, the mirrored view
+// The retraining scenario (docs/benchmark.md, "Retraining"): the mirrored task, the mirrored view
 // of a learner, continue_run, and the accounting of again and fresh.
 #include "fido/bench/retraining.h"
 

@@ -1,4 +1,4 @@
-// The protocol of one run (BENCHMARK.md, "Protocol") and the timing statistics.
+// The protocol of one run (docs/benchmark.md, "Protocol") and the timing statistics.
 #include "fido/bench/run.h"
 
 #include <gtest/gtest.h>

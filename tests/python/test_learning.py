@@ -1,7 +1,7 @@
 # A Python training loop on Flash learns within the C++ learning test's bound
 # (tests/rl/learning_test.cpp, FidoLearnsFlashWithin150RewardsFor95Of100Seeds): at least 95 of 100
-# seeds reach BENCHMARK.md's Flash predicate (greedy error <= 0.1) within 150 rewards. The light
-# comes from Python's random.Random, so the runs are not the C++ test's, only the bar is.
+# seeds reach docs/benchmark.md's Flash predicate (greedy error <= 0.1) within 150 rewards. The
+# light comes from Python's random.Random, so the runs are not the C++ test's, only the bar is.
 import random
 import statistics
 

@@ -6,7 +6,7 @@ import fido
 import fido.sim
 from fido.sim import make_task
 
-SPECS = {  # BENCHMARK.md: state dims and action box of each task
+SPECS = {  # docs/benchmark.md: state dims and action box of each task
     "flash": (1, [0.0], [1.0]),
     "float": (2, [-30.0, -30.0], [30.0, 30.0]),
     "drive": (2, [-1.0, -1.0], [1.0, 1.0]),

@@ -27,7 +27,7 @@ inline bool learns_binary_task(Learner& learner, std::uint64_t env_seed, int rew
          std::abs(learner.best_action({1.0})[0] - 1.0) <= 0.2;
 }
 
-// Mean greedy error |b(v) - v| over v = 0, 0.1, ..., 1 (BENCHMARK.md's Flash predicate).
+// Mean greedy error |b(v) - v| over v = 0, 0.1, ..., 1 (docs/benchmark.md's Flash predicate).
 inline double flash_error(const Learner& learner) {
   double error = 0;
   for (int i = 0; i <= 10; ++i) {
@@ -60,7 +60,7 @@ inline std::optional<int> flash_iterations(Learner& learner, std::uint64_t env_s
   return std::nullopt;
 }
 
-// Float (BENCHMARK.md): a holonomic robot sees the unit vector to a target placed up to 768 px
+// Float (docs/benchmark.md): a holonomic robot sees the unit vector to a target placed up to 768 px
 // away and commands a velocity in [-30, 30]^2 px/step; reward (d_before - d_after) / 42.43; a
 // trial ends within 60 px. Solved when the greedy policy reaches 9 of 10 fixed evaluation targets
 // within 60 steps. Returns the reward iteration at which it first is, or nothing within `cap`.

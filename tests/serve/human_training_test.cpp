@@ -45,7 +45,8 @@ int starts_reached(const fido::Learner& learner) {
   return reached;
 }
 
-// Rewards until the benchmark's solved predicate (BENCHMARK.md) first holds, or 0 within `cap`.
+// Rewards until the benchmark's solved predicate (docs/benchmark.md) first holds, or 0 within
+// `cap`.
 TEST(HumanTraining, GoodAndBadAloneTeachDriveToPassTheBenchmarkTest) {
   constexpr int kCap = 150;
   std::vector<int> needed;

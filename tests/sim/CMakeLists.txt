@@ -1,5 +1,5 @@
-# Tests of the simulator (include/fido/sim/), the benchmark tasks of BENCHMARK.md and the hardware
-# tasks of docs/hardware-tasks.md.
+# Tests of the simulator (include/fido/sim/), the benchmark tasks of docs/benchmark.md and the
+# hardware tasks of docs/hardware-tasks.md.
 fido_test(kinematics_test kinematics_test.cpp)
 fido_test(sensors_test sensors_test.cpp)
 fido_test(determinism_test determinism_test.cpp)

@@ -50,7 +50,7 @@ const Scripted& perfect(const std::string& name) {
   return kLinePerfect;
 }
 
-// BENCHMARK.md's five tasks (the hardware ones have tests of their own).
+// docs/benchmark.md's five tasks (the hardware ones have tests of their own).
 std::vector<std::string> simulated_tasks() { return task_suites().front().tasks; }
 
 TEST(Tasks, NamesAndSpecs) {

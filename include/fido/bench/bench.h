@@ -1,5 +1,5 @@
 // The benchmark: every task × learner pair, `runs` independent seeded runs each, spread over
-// worker threads, summarised per pair (BENCHMARK.md).
+// worker threads, summarised per pair (docs/benchmark.md).
 //
 // Run r of every pair uses seed_of_run = base_seed + r for both the task and the learner, and
 // results are gathered by index, so every figure except the times is the same whatever `jobs` is.

@@ -1,5 +1,5 @@
-// The learners the benchmark compares (BENCHMARK.md, "Comparison learners"), built from a task's
-// spec and a run's seed, plus the ablations that switch one mechanism of a learner off.
+// The learners the benchmark compares (docs/benchmark.md, "Comparison learners"), built from a
+// task's spec and a run's seed, plus the ablations that switch one mechanism of a learner off.
 //
 // Adding a learner kind takes three lines: a value in LearnerKind, a case in make_learner(), and
 // an entry in the table of kinds in learners.cpp (its name, title and ablations). Everything else

@@ -1,6 +1,6 @@
 // What `fido bench` shows: tables in the paper's layout (Table 1 per learner, Table 2 every learner
 // vs the discrete baseline), an ablation table per learner kind, the retraining table, the JSON
-// file of BENCHMARK.md ("Output"), and an SVG plot of the learning curves.
+// file of docs/benchmark.md ("Output"), and an SVG plot of the learning curves.
 #pragma once
 
 #include <cstddef>
@@ -78,7 +78,7 @@ std::string retraining_table(const BenchResult& result);
 // Every table that applies, then the discrete learner's settings when it was run.
 std::string report_text(const BenchResult& result);
 
-// The JSON document of BENCHMARK.md: base_seed, runs, cap, results[] with task, learner,
+// The JSON document of docs/benchmark.md: base_seed, runs, cap, results[] with task, learner,
 // runs, solved, median_iterations, p90_iterations (null when undefined), mean/p99 action and
 // train times in µs. Each result also has "kind" (the learner's kind name), "ablation" (null for
 // none), and, for a task with pretraining, "pretraining": {"solved", "median_iterations"}; when

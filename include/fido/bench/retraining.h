@@ -1,4 +1,4 @@
-// The retraining scenario: how fast a learner that has solved a
+// The retraining scenario (docs/benchmark.md, "Retraining"): how fast a learner that has solved a
 // task learns it again after the task changes, against a fresh learner on the changed task.
 //
 // The change is MirroredTask: the same world, with the meaning of every action dimension

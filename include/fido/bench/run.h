@@ -1,4 +1,4 @@
-// One benchmark run (BENCHMARK.md, "Protocol"): a fresh learner trained by a task's taskmaster
+// One benchmark run (docs/benchmark.md, "Protocol"): a fresh learner trained by a task's taskmaster
 // until the task's solved predicate holds or the cap of reward iterations is reached.
 #pragma once
 

@@ -1,5 +1,5 @@
-// Figures over a set of runs (BENCHMARK.md): quantiles of iterations with unsolved runs counted as
-// +infinity, and the share of runs solved by each iteration.
+// Figures over a set of runs (docs/benchmark.md): quantiles of iterations with unsolved runs
+// counted as +infinity, and the share of runs solved by each iteration.
 #pragma once
 
 #include <cstddef>

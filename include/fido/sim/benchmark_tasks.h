@@ -1,4 +1,4 @@
-// The five benchmark tasks of BENCHMARK.md as concrete Tasks (task.h), with the extra access a
+// The five benchmark tasks of docs/benchmark.md as concrete Tasks (task.h), with the extra access a
 // test, a display or a taskmaster needs: the world to render, and placements set by hand.
 // make_task() returns these; code that only runs the benchmark needs only task.h.
 //
@@ -30,7 +30,8 @@ inline constexpr std::uint64_t kEvaluationSeed = 0x5EED;
 inline constexpr std::size_t kEvaluationPlacements = 10;
 inline constexpr std::size_t kEvaluationSuccesses = 9;
 
-// Differential drive as BENCHMARK.md fixes it: wheel speed 30·command px/step, wheelbase 80 px.
+// Differential drive as docs/benchmark.md fixes it: wheel speed 30·command px/step, wheelbase
+// 80 px.
 inline constexpr double kWheelSpeed = 30.0;  // px/step at command 1
 inline constexpr double kWheelbase = 80.0;   // px
 

@@ -23,8 +23,8 @@ Pose integrate_twist(const Pose& pose, const Twist& twist);
 // Holonomic point robot: position += velocity (world frame, px/step); the heading is unchanged.
 Pose holonomic_step(const Pose& pose, Vec2 velocity);
 
-// Differential drive (BENCHMARK.md): wheel speeds vl, vr in px/step, wheels `wheelbase` px apart.
-// forward = (vl + vr) / 2, turn = (vr - vl) / wheelbase.
+// Differential drive (docs/benchmark.md): wheel speeds vl, vr in px/step, wheels `wheelbase` px
+// apart. forward = (vl + vr) / 2, turn = (vr - vl) / wheelbase.
 Twist differential_twist(double left_speed, double right_speed, double wheelbase);
 Pose differential_step(const Pose& pose, double left_speed, double right_speed, double wheelbase);
 

@@ -1,5 +1,5 @@
-// A benchmark task and its taskmaster (BENCHMARK.md): the simulated world a learner acts in, the
-// reward it is given, and the solved predicate that tests the learner's greedy policy.
+// A benchmark task and its taskmaster (docs/benchmark.md): the simulated world a learner acts in,
+// the reward it is given, and the solved predicate that tests the learner's greedy policy.
 //
 // A Task is deterministic from its seed. The benchmark protocol drives it as:
 //   if (auto first = task.pretraining_task())   // only tasks that start from a trained learner
@@ -62,7 +62,7 @@ class Task {
   // reward for it. When the trial ends, a new placement starts (the learner keeps learning).
   // Throws std::invalid_argument for a wrong action size or a non-finite value.
   virtual double step(std::span<const double> action) = 0;
-  // BENCHMARK.md's solved predicate for this task, on the greedy policy.
+  // docs/benchmark.md's solved predicate for this task, on the greedy policy.
   virtual bool solved(const Learner& learner) const = 0;
   // Trials completed since reset() (for reports).
   virtual std::uint64_t trials_completed() const = 0;
@@ -74,8 +74,8 @@ class Task {
   virtual std::unique_ptr<Task> pretraining_task() const { return nullptr; }
 };
 
-// The benchmark's suites, in order: "simulated" (BENCHMARK.md's five tasks) and "hardware" (the
-// paper's three robots, docs/hardware-tasks.md).
+// The benchmark's suites, in order: "simulated" (docs/benchmark.md's five tasks) and "hardware"
+// (the paper's three robots, docs/hardware-tasks.md).
 struct TaskSuite {
   std::string name;
   std::vector<std::string> tasks;

@@ -1,4 +1,4 @@
-// The line-following tasks' trial end (BENCHMARK.md's line and noisy-line, and Thing Two's
+// The line-following tasks' trial end (docs/benchmark.md's line and noisy-line, and Thing Two's
 // line-following): the robot within `band` of the line after each of the last kSteps steps, with
 // a mean progress along the line of at least `min_progress` per step over them.
 #pragma once
