@@ -365,7 +365,7 @@ std::string comparison_table(const BenchResult& result, std::span<const LearnerS
           ", median learning iterations (" + setup_line(result) + ")",
       header, rows,
       "\"> " + std::to_string(result.cap) +
-          "\": more than half of the runs unsolved within the cap; the ratio is then a bound. "
+          "\": more than half of the runs unsolved within the cap; the ratio is then a bound.\n"
           "The geometric mean is over the tasks where both medians are defined." +
           left_out);
 }
@@ -432,10 +432,11 @@ std::string retraining_table(const BenchResult& result) {
       {"Task", "Learner", "Solved first", "Old policy passes", "Solved again", "Median again",
        "Solved fresh", "Median fresh", "Again / fresh"},
       rows,
-      "Again: the learner of the first solve, trained on with every action reflected in its box "
-      "(a' = min + max - a), iterations\ncounted from 1; a run not solved first is unsolved "
-      "again. Fresh: a new learner on the mirrored task. Old policy passes: the\nfirst solve's "
-      "greedy policy already passed the mirrored task (the mirror did not make it wrong).");
+      "Again: the first solve's learner, trained on with every action reflected in its box "
+      "(a' = min + max - a),\niterations counted from 1 again; a run not solved first is "
+      "unsolved again. Fresh: a new learner on the\nmirrored task. Old policy passes: the first "
+      "solve's greedy policy already passed the mirrored task, so\nthe mirror did not make it "
+      "wrong there.");
 }
 
 std::string report_text(const BenchResult& result) {
@@ -540,7 +541,9 @@ std::string bench_json(const BenchResult& result, int indent) {
   }
   if (has_learner(result, {kBaselineKind})) {
     auto comparisons = nlohmann::ordered_json::array();
-    for (const auto& spec : compared_learners(result)) comparisons.push_back(comparison_json(result, spec));
+    for (const auto& spec : compared_learners(result)) {
+      comparisons.push_back(comparison_json(result, spec));
+    }
     doc["comparison"] = std::move(comparisons);
   }
   if (!result.retraining.empty()) {

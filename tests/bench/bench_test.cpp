@@ -197,7 +197,8 @@ TEST(Learners, ParseTakesAllOneNameOrAListAndBothForOldScripts) {
   EXPECT_EQ(parse_learner_kinds("all"), every);
   EXPECT_EQ(parse_learner_kinds("fido"), Kinds{LearnerKind::fido});
   EXPECT_EQ(parse_learner_kinds("discrete"), Kinds{LearnerKind::discrete});
-  EXPECT_EQ(parse_learner_kinds("discrete,fido"), (Kinds{LearnerKind::discrete, LearnerKind::fido}));
+  EXPECT_EQ(parse_learner_kinds("discrete,fido"),
+            (Kinds{LearnerKind::discrete, LearnerKind::fido}));
   EXPECT_EQ(parse_learner_kinds("fido, discrete,fido"), every);  // repeats dropped
   EXPECT_EQ(parse_learner_kinds("both"), every);
   EXPECT_EQ(parse_learner_kinds("discrete,all"), every);
