@@ -27,7 +27,7 @@ namespace {
 struct BenchOptions {
   std::string suite;  // empty: the registry's first suite
   std::vector<std::string> tasks;
-  std::string learner = "both";
+  std::string learner = "all";
   std::string runs = "400";
   std::string seed = "1";
   std::string cap = "500";
@@ -36,6 +36,7 @@ struct BenchOptions {
   std::string plot_file;
   bool quick = false;
   bool ablate = false;
+  bool retrain = false;
 };
 
 std::uint64_t parse_count(std::string_view option, const std::string& text, std::uint64_t min) {
@@ -97,16 +98,29 @@ std::vector<std::string> resolve_tasks(const std::vector<std::string>& requested
   return tasks;
 }
 
+// The kinds of --learner, each plain; then, with --ablate, every ablation of each of them.
 std::vector<bench::LearnerSpec> resolve_learners(const BenchOptions& options) {
+  std::vector<bench::LearnerKind> kinds;
+  try {
+    kinds = bench::parse_learner_kinds(options.learner);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--learner: ") + e.what());
+  }
   std::vector<bench::LearnerSpec> learners;
-  if (options.learner != "discrete") learners.push_back({bench::LearnerKind::fido});
-  if (options.learner != "fido") learners.push_back({bench::LearnerKind::discrete});
+  for (bench::LearnerKind kind : kinds) learners.push_back({kind});
   if (options.ablate) {
-    for (bench::Ablation a : bench::all_ablations()) {
-      learners.push_back({bench::LearnerKind::fido, a});
+    for (bench::LearnerKind kind : kinds) {
+      for (bench::Ablation a : bench::ablations_of(kind)) learners.push_back({kind, a});
     }
   }
   return learners;
+}
+
+// "fido, discrete": --learner's kind names.
+std::string learner_kind_names() {
+  std::vector<std::string> names;
+  for (const auto& info : bench::learner_kinds()) names.emplace_back(info.name);
+  return join(names, ", ");
 }
 
 // Refuses an output file whose folder does not exist before spending minutes on the runs.
@@ -139,6 +153,7 @@ bench::BenchConfig make_config(const BenchOptions& options, const CLI::Option& r
   config.jobs = options.jobs.empty() ? std::max<std::size_t>(1, env.hardware_threads)
                                      : parse_count("--jobs", options.jobs, 1);
   config.make_task = registry.make_task;
+  config.retrain = options.retrain;
   check_output_path("--json", options.json_file);
   check_output_path("--plot", options.plot_file);
   return config;
@@ -194,7 +209,8 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
 
   BenchOptions options;
   CLI::App* bench_app = app.add_subcommand(
-      "bench", "Run the benchmark of BENCHMARK.md: every task x learner, many seeded runs.");
+      "bench",
+      "Run the benchmark of docs/benchmark.md: every task x learner, many seeded runs.");
   const std::vector<std::string> suites = suite_names(registry);
   if (!suites.empty()) {
     std::string suite_help = "Which suite of tasks to run: ";
@@ -212,8 +228,10 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
                         "every task of the suite; 'all': the same")
       ->delimiter(',')
       ->type_name("NAME");
-  bench_app->add_option("--learner", options.learner, "Which learners to run")
-      ->check(CLI::IsMember({"fido", "discrete", "both"}))
+  bench_app->add_option("--learner", options.learner,
+                        "Which learners to run: all, one of " + learner_kind_names() +
+                            ", or a comma list of them ('both': fido,discrete)")
+      ->type_name("NAME[,NAME...]")
       ->capture_default_str();
   CLI::Option* runs_option =
       bench_app->add_option("--runs", options.runs, "Runs per task and learner")
@@ -238,7 +256,11 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
                       "Fewer runs (" + std::to_string(kQuickRuns) +
                           " per task and learner unless --runs is given)");
   bench_app->add_flag("--ablate", options.ablate,
-                      "Also run Fido with each mechanism switched off, in an ablation table");
+                      "Also run each ablation of every learner run (Fido with one mechanism "
+                      "switched off), in an ablation table");
+  bench_app->add_flag("--retrain", options.retrain,
+                      "Also measure retraining: after each run's first solve, mirror the task's "
+                      "actions and count the rewards to solve it again, beside a fresh learner");
 
   ServeOptions serve;
   CLI::App* serve_app = app.add_subcommand(

@@ -1,4 +1,4 @@
-// One benchmark run (BENCHMARK.md, "Protocol"): a fresh learner trained by a task's taskmaster
+// One benchmark run (docs/benchmark.md, "Protocol"): a fresh learner trained by a task's taskmaster
 // until the task's solved predicate holds or the cap of reward iterations is reached.
 #pragma once
 
@@ -35,5 +35,10 @@ struct RunResult {
 // not reset it). Throws std::invalid_argument for a task with actions_per_reward 0; exceptions
 // from the task or learner propagate.
 RunResult run_one(sim::Task& task, Learner& learner, std::size_t cap, std::uint64_t seed);
+
+// run_one's counted phase for a learner that is not fresh (the retraining scenario): no
+// pretraining, whatever the task has; task.reset(seed), then the same loop, timed, with the
+// iterations counted from 1. The learner goes on from where it is. Throws as run_one does.
+RunResult continue_run(sim::Task& task, Learner& learner, std::size_t cap, std::uint64_t seed);
 
 }  // namespace fido::bench
