@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -12,10 +13,14 @@ constexpr std::array kFidoAblations = {Ablation::replay, Ablation::temperature,
                                        Ablation::architecture, Ablation::spread,
                                        Ablation::adadelta};
 
+constexpr std::array kKernelAblations = {Ablation::local,   Ablation::global,   Ablation::search,
+                                         Ablation::refresh, Ablation::optimism, Ablation::forgetting};
+
 // The table of kinds: one entry per LearnerKind, in the order of `--learner all`.
 constexpr std::array kLearnerKinds = {
     LearnerKindInfo{LearnerKind::fido, "fido", "Fido", kFidoAblations},
     LearnerKindInfo{LearnerKind::discrete, "discrete", "discrete Q-learning", {}},
+    LearnerKindInfo{LearnerKind::kernel, "kernel", "kernel Q-learning", kKernelAblations},
 };
 
 std::string valid_learner_words() {
@@ -103,6 +108,12 @@ std::string_view ablation_name(Ablation ablation) {
     case Ablation::architecture: return "architecture";
     case Ablation::spread: return "spread";
     case Ablation::adadelta: return "adadelta";
+    case Ablation::local: return "local";
+    case Ablation::global: return "global";
+    case Ablation::search: return "search";
+    case Ablation::refresh: return "refresh";
+    case Ablation::optimism: return "optimism";
+    case Ablation::forgetting: return "forgetting";
   }
   return "?";
 }
@@ -115,6 +126,12 @@ std::string_view ablation_description(Ablation ablation) {
     case Ablation::architecture: return "no architecture search";
     case Ablation::spread: return "wires start at the centre";
     case Ablation::adadelta: return "Adadelta (paper) instead of Adam";
+    case Ablation::local: return "no local (squared-exponential) part";
+    case Ablation::global: return "no global (polynomial x linear) part";
+    case Ablation::search: return "hyperparameters fixed, no MAP search";
+    case Ablation::refresh: return "targets never refreshed";
+    case Ablation::optimism: return "greedy actions, no optimism";
+    case Ablation::forgetting: return "no change detector";
   }
   return "?";
 }
@@ -149,6 +166,7 @@ ControlSystemConfig fido_config(const sim::TaskSpec& task, Ablation ablation, st
     case Ablation::temperature: config.adaptive_temperature = false; break;
     case Ablation::architecture: config.architecture_search = false; break;
     case Ablation::spread: config.spread_initial_wires = false; break;
+    default: break;  // another kind's
     case Ablation::adadelta: {
       nn::TrainerConfig trainer;
       trainer.kind = nn::TrainerKind::adadelta;
@@ -158,6 +176,38 @@ ControlSystemConfig fido_config(const sim::TaskSpec& task, Ablation ablation, st
     }
   }
   return config;
+}
+
+KernelQLearnerConfig kernel_config(const sim::TaskSpec& task, Ablation ablation, std::uint64_t seed) {
+  KernelQLearnerConfig c;
+  c.state_dims = task.state_dims;
+  c.action_min = task.action_min;
+  c.action_max = task.action_max;
+  c.seed = seed;
+  switch (ablation) {
+    case Ablation::local: c.local_variance = 0; break;
+    case Ablation::global: c.linear_weights = {0.0}; break;
+    case Ablation::search: {
+      // The point the search starts from: the length nearest the prior's median, the lower middle
+      // of every other grid.
+      const auto middle = [](const auto& grid) { return grid[(grid.size() - 1) / 2]; };
+      double nearest = c.state_length_scales.front();
+      for (double l : c.state_length_scales) {
+        if (std::abs(std::log(l / c.state_length_prior)) < std::abs(std::log(nearest / c.state_length_prior))) nearest = l;
+      }
+      c.state_length_scales = {nearest};
+      c.action_length_scales = {middle(c.action_length_scales)};
+      c.linear_weights = {middle(c.linear_weights)};
+      c.noise_variances = {middle(c.noise_variances)};
+      c.state_degrees = {middle(c.state_degrees)};
+      break;
+    }
+    case Ablation::refresh: c.targets_per_reward = 0; break;
+    case Ablation::optimism: c.exploration = 0; break;
+    case Ablation::forgetting: c.change_window = 0; break;
+    default: break;  // none, or another kind's
+  }
+  return c;
 }
 
 DiscreteQLearnerConfig discrete_config(const sim::TaskSpec& task, std::uint64_t seed) {
@@ -176,6 +226,8 @@ std::unique_ptr<Learner> make_learner(const LearnerSpec& spec, const sim::TaskSp
       return std::make_unique<ControlSystem>(fido_config(task, spec.ablation, seed));
     case LearnerKind::discrete:
       return std::make_unique<DiscreteQLearner>(discrete_config(task, seed));
+    case LearnerKind::kernel:
+      return std::make_unique<KernelQLearner>(kernel_config(task, spec.ablation, seed));
   }
   throw std::invalid_argument("make_learner: unknown learner kind");
 }

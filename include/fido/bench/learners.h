@@ -16,18 +16,19 @@
 
 #include "fido/control_system.h"
 #include "fido/discrete_q_learner.h"
+#include "fido/kernel_q_learner.h"
 #include "fido/learner.h"
 #include "fido/sim/task.h"
 
 namespace fido::bench {
 
-enum class LearnerKind { fido, discrete };
+enum class LearnerKind { fido, discrete, kernel };
 
 // The paper's "industry standard" (its Table 2): every other kind is compared with it.
 inline constexpr LearnerKind kBaselineKind = LearnerKind::discrete;
 
 // One mechanism of a learner's default configuration, switched off (or, for adadelta, swapped for
-// the paper's trainer). Each belongs to one kind (ablations_of); today all are Fido's.
+// the paper's trainer). Each belongs to one kind (ablations_of).
 enum class Ablation {
   none,
   replay,        // experience_replay = false
@@ -35,6 +36,13 @@ enum class Ablation {
   architecture,  // architecture_search = false
   spread,        // spread_initial_wires = false
   adadelta,      // trainer = Adadelta with learning rate 1 (the paper's), instead of Adam
+  // The kernel learner's (kernel_config):
+  local,       // local_variance = 0: no squared-exponential part
+  global,      // linear_weights = {0}: no polynomial x linear part
+  search,      // every hyperparameter fixed at the search's starting point
+  refresh,     // targets_per_reward = 0: a target stays as computed when its point came
+  optimism,    // exploration = 0: greedy actions
+  forgetting,  // change_window = 0: no change detector
 };
 
 // One row of the table of kinds.
@@ -49,7 +57,7 @@ struct LearnerKindInfo {
 std::span<const LearnerKindInfo> learner_kinds();
 // The kind's row. Throws std::invalid_argument for a value not in the table.
 const LearnerKindInfo& kind_info(LearnerKind kind);
-// "fido", "discrete".
+// "fido", "discrete", "kernel".
 std::string_view kind_name(LearnerKind kind);
 // The ablations of a kind, in table order (fido: replay, temperature, architecture, spread,
 // adadelta; discrete: none).
@@ -88,6 +96,8 @@ inline constexpr std::size_t kDiscreteLevels = 5;
 
 // Fido's default config for the task's state size and action box, with `seed` and the ablation.
 ControlSystemConfig fido_config(const sim::TaskSpec& task, Ablation ablation, std::uint64_t seed);
+// The kernel learner's default config for the task, with `seed` and the ablation.
+KernelQLearnerConfig kernel_config(const sim::TaskSpec& task, Ablation ablation, std::uint64_t seed);
 // The discrete baseline's config: action_grid(box, kDiscreteLevels), defaults otherwise.
 DiscreteQLearnerConfig discrete_config(const sim::TaskSpec& task, std::uint64_t seed);
 
