@@ -1,4 +1,4 @@
-// Micro-benchmarks of the two learners' per-step cost: choose_action() and reward().
+// Micro-benchmarks of the three learners' per-step cost: choose_action() and reward().
 //
 // What is measured, and how
 // -------------------------
@@ -29,6 +29,13 @@
 //                cross-check, Step - Choose should agree with Reward.
 // Counters hidden / wires / uncertainty / replay show the learner's state at the end of the run;
 // search_steps counts the architecture-search steps (every 50th reward) inside the timed loop.
+//
+// The KernelQLearner (Args: state_dims, action_dims, memory_capacity) runs the same three, plus
+//   Kernel_ChoosePrepared  choose_action() for the state the last reward() was given, as a robot's
+//                loop calls it: reward() prepared that action, so this is the call's real cost.
+//                (Kernel_Choose draws a fresh state each call and so measures the full optimistic
+//                search, which the usual loop never pays inside choose_action().)
+// Its warm-up (300 rewards) fills the memory, so reward() runs at full memory throughout.
 //
 // Shapes (Args: state_dims, action_dims; every action dimension's box is [0, 1]):
 //   {1, 1}   the default config (state_dims 1, action box [0, 1], everything else default)
@@ -126,6 +133,16 @@ fido::DiscreteQLearner make_discrete(Shape shape) {
   return fido::DiscreteQLearner(config);
 }
 
+fido::KernelQLearner make_kernel_sized(Shape shape, std::size_t memory) {
+  fido::KernelQLearnerConfig config;  // defaults otherwise
+  config.state_dims = shape.state_dims;
+  config.action_min.assign(shape.action_dims, 0.0);
+  config.action_max.assign(shape.action_dims, 1.0);
+  config.memory_capacity = memory;
+  config.seed = 1;
+  return fido::KernelQLearner(config);
+}
+
 // One step of the task: choose for `state`, reward it, observe `next`. Returns the next state.
 std::span<const double> step(fido::Learner& learner, StatePool& pool, std::span<const double> state) {
   const std::vector<double> action = learner.choose_action(state);
@@ -219,6 +236,42 @@ void bench_step(benchmark::State& st, MakeLearner make) {
   report_state(st, learner, rewards_before);
 }
 
+// The kernel learner's benchmarks take the memory capacity as a third argument.
+template <typename Bench>
+void bench_kernel(benchmark::State& st, Bench bench) {
+  const auto memory = static_cast<std::size_t>(st.range(2));
+  bench(st, [memory](Shape shape) { return make_kernel_sized(shape, memory); });
+}
+
+void bench_kernel_choose_prepared(benchmark::State& st) {
+  const auto memory = static_cast<std::size_t>(st.range(2));
+  fido::KernelQLearner learner = make_kernel_sized(shape_of(st), memory);
+  StatePool pool(shape_of(st).state_dims, 42);
+  std::span<const double> state = warm_up(learner, pool);
+  for (auto _ : st) {
+    st.PauseTiming();
+    const std::vector<double> action = learner.choose_action(state);
+    const std::span<const double> next = pool.next();
+    learner.reward(task_reward(state, action), next);
+    state = next;
+    st.ResumeTiming();
+    std::vector<double> prepared = learner.choose_action(state);
+    benchmark::DoNotOptimize(prepared.data());
+  }
+  report_state(st, learner, 0);
+}
+
+void BM_Kernel_Choose(benchmark::State& st) {
+  bench_kernel(st, [](benchmark::State& s, auto make) { bench_choose(s, make); });
+}
+void BM_Kernel_ChoosePrepared(benchmark::State& st) { bench_kernel_choose_prepared(st); }
+void BM_Kernel_Reward(benchmark::State& st) {
+  bench_kernel(st, [](benchmark::State& s, auto make) { bench_reward(s, make); });
+}
+void BM_Kernel_Step(benchmark::State& st) {
+  bench_kernel(st, [](benchmark::State& s, auto make) { bench_step(s, make); });
+}
+
 void BM_ControlSystem_Choose(benchmark::State& st) { bench_choose(st, make_control_system); }
 void BM_ControlSystem_Reward(benchmark::State& st) { bench_reward(st, make_control_system); }
 void BM_ControlSystem_Step(benchmark::State& st) { bench_step(st, make_control_system); }
@@ -235,12 +288,29 @@ void shapes(benchmark::internal::Benchmark* b) {
   b->Args({4, 4});
 }
 
+// The range (1-4 state and 1-3 action dimensions) at the default memory, and the memory
+// sweep 64, 128, 256 at {4, 2}.
+void kernel_shapes(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"state_dims", "action_dims", "memory"});
+  b->Args({1, 1, 128});
+  b->Args({4, 1, 128});
+  b->Args({1, 3, 128});
+  b->Args({4, 3, 128});
+  b->Args({4, 2, 64});
+  b->Args({4, 2, 128});
+  b->Args({4, 2, 256});
+}
+
 BENCHMARK(BM_ControlSystem_Choose)->Apply(shapes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ControlSystem_Reward)->Apply(shapes)->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ControlSystem_Step)->Apply(shapes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DiscreteQ_Choose)->Apply(shapes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DiscreteQ_Reward)->Apply(shapes)->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DiscreteQ_Step)->Apply(shapes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Kernel_Choose)->Apply(kernel_shapes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Kernel_ChoosePrepared)->Apply(kernel_shapes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Kernel_Reward)->Apply(kernel_shapes)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Kernel_Step)->Apply(kernel_shapes)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -13,6 +13,8 @@ namespace fido {
 // granules) and Eigen's hand-made aligned malloc (up to 16 bytes of offset when the system malloc
 // is less aligned than Eigen wants).
 inline constexpr std::size_t kBlockOverhead = 32;
+inline constexpr std::size_t kMappedBlockBytes = 128 * 1024;  // glibc's default mmap threshold
+inline constexpr std::size_t kPageBytes = 4096;
 
 class HeapTally {
  public:
@@ -20,7 +22,16 @@ class HeapTally {
     if (bytes > 0) total_ += bytes + kBlockOverhead;
   }
   void scalars(std::size_t count) { block(count * sizeof(Scalar)); }
-  void doubles(std::size_t count) { block(count * sizeof(double)); }
+  // A block of doubles on a host, where a large block is mapped from the system: glibc serves
+  // blocks of kMappedBlockBytes or more by mmap, in whole pages.
+  void doubles(std::size_t count) {
+    const std::size_t bytes = count * sizeof(double);
+    if (bytes >= kMappedBlockBytes) {
+      total_ += (bytes + kBlockOverhead + kPageBytes - 1) / kPageBytes * kPageBytes;
+    } else {
+      block(bytes);
+    }
+  }
   std::size_t total() const { return total_; }
 
  private:

@@ -2,6 +2,7 @@
 // at its peak, counted block by block from src/rl/kernel's data structures, all of which are
 // allocated at full capacity when the learner is built. The peak is during to_bytes() of a full
 // memory: the learner, the model's bytes and the copies its writer stages.
+#include <algorithm>
 #include <cstddef>
 
 #include "fido/kernel_q_learner.h"
@@ -73,10 +74,12 @@ std::size_t memory_bound(const KernelQLearnerConfig& c) {
   t.doubles(w);
   // to_bytes() of a full memory: the bytes, and the writer's staged copies of the memory and the
   // snapshot (each field a block; a generous 1 KiB for the fixed-size fields and the provenance).
+  // And the vectors choose_action() and best_action() return or use.
+  for (int i = 0; i < 3; ++i) t.doubles(std::max(d, m));
   const std::size_t memory_doubles = dx * cap + cap + d * cap + cap + cap * (cap + 1) / 2 + cap;
   const std::size_t snapshot_doubles = dx * cap + cap;
-  t.block(1024 + 8 * (memory_doubles + snapshot_doubles + 4 * (d + m) + grids + 2 * (1 + 2 * rl::kernel::kAxes)) +
-          8 * rl::kernel::kAxes * (1 + 2 * rl::kernel::kAxes));
+  t.doubles(128 + (memory_doubles + snapshot_doubles + 4 * (d + m) + grids + 2 * (1 + 2 * rl::kernel::kAxes)) +
+          rl::kernel::kAxes * (1 + 2 * rl::kernel::kAxes));
   t.doubles(dx * cap);
   t.doubles(cap);
   t.doubles(d * cap);

@@ -76,18 +76,22 @@ void KernelQLearner::Impl::clear() {
   rewards = hyperparameter_moves = changes_detected = 0;
   last_uncertainty = prepared_uncertainty = 1;
   pending = prepared = false;
+  // Saved even when unused: a reset learner must save the bytes of a new one.
+  for (auto* v : {&pending_state, &pending_action, &prepared_state, &prepared_action}) {
+    std::fill(v->begin(), v->end(), 0.0);
+  }
 }
 
 void KernelQLearner::Impl::load_state(std::span<const double> values, std::vector<double>& into,
                                       const char* what) const {
   if (values.size() != config.state_dims) {
     throw std::invalid_argument(std::string(kOwner) + ": " + what + " has " + std::to_string(values.size()) +
-                                " values, expected state_dims = " + std::to_string(config.state_dims));
+                                " values, expected " + std::to_string(config.state_dims));
   }
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (!std::isfinite(values[i])) {
       throw std::invalid_argument(std::string(kOwner) + ": " + what + "[" + std::to_string(i) +
-                                  "] is not a finite number");
+                                  "] is not finite");
     }
   }
   for (std::size_t i = 0; i < values.size(); ++i) into[i] = std::clamp(values[i], -kStateLimit, kStateLimit);
@@ -225,10 +229,11 @@ std::vector<double> KernelQLearner::best_action(std::span<const double> state) c
 
 void KernelQLearner::reward(double reward_value, std::span<const double> new_state) {
   Impl& m = *impl_;
-  util::check_reward(kOwner, reward_value);
   if (!m.pending) {
-    throw std::invalid_argument("KernelQLearner: reward() without a pending action (call choose_action() first)");
+    throw std::invalid_argument("KernelQLearner: reward() called with no action pending; call "
+                                "choose_action() first");
   }
+  util::check_reward(kOwner, reward_value);
   m.load_state(new_state, m.next_state, "new_state");
   std::copy(m.pending_state.begin(), m.pending_state.end(), m.input.begin());
   std::copy(m.pending_action.begin(), m.pending_action.end(), m.input.begin() + static_cast<std::ptrdiff_t>(m.config.state_dims));
@@ -250,7 +255,7 @@ void KernelQLearner::learn(std::span<const double> state, std::span<const double
   }
   for (std::size_t d = 0; d < action_value.size(); ++d) {
     if (!std::isfinite(action_value[d])) {
-      throw std::invalid_argument("KernelQLearner: action[" + std::to_string(d) + "] is not a finite number");
+      throw std::invalid_argument("KernelQLearner: action[" + std::to_string(d) + "] is not finite");
     }
   }
   std::vector<double> s(m.config.state_dims);

@@ -181,12 +181,11 @@ TEST(KernelQLearner, LearnTakesAnObservedExperienceAndKeepsThePendingAction) {
 TEST(KernelQLearner, StatsAndUncertainty) {
   KernelQLearner l(small_config());
   EXPECT_EQ(l.uncertainty(), 1.0);
-  fido::Rng world(3);
   double first = 0;
   for (int i = 0; i < 30; ++i) {
-    l.choose_action({0.5});
+    const double a = l.choose_action({0.5})[0];
     if (i == 0) first = l.uncertainty();
-    l.reward(world.uniform(-1, 1), {0.5});
+    l.reward(1 - std::abs(a - 0.5), {0.5});
   }
   l.choose_action({0.5});
   EXPECT_LT(l.uncertainty(), first) << "thirty samples of one state make it surer there";

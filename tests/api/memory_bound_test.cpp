@@ -3,6 +3,7 @@
 // shape uses at least half of it. (On the microcontroller, examples/mcu_flash checks the bound
 // against the board's heap high-water mark.)
 #include "fido/control_system.h"
+#include "fido/kernel_q_learner.h"
 
 #include <gtest/gtest.h>
 
@@ -140,6 +141,45 @@ TEST(MemoryBound, GrowsWithTheReplayCapacityAndTheLargestShape) {
   EXPECT_GT(fido::memory_bound(bigger_replay), fido::memory_bound(small));
   EXPECT_GT(fido::memory_bound(bigger_net), fido::memory_bound(small));
 }
+
+#if defined(FIDO_COUNTS_MALLOC)
+// The kernel learner at full memory, with to_bytes() (its peak) and a copy-free load, for several
+// memories and shapes: the bound holds and is within 2x of the peak.
+TEST(MemoryBound, BoundsTheKernelLearnersHeap) {
+  struct Case {
+    std::size_t state_dims, action_dims, memory;
+  };
+  for (const Case& k : {Case{1, 1, 16}, Case{1, 1, 128}, Case{4, 2, 64}, Case{3, 3, 256}}) {
+    fido::KernelQLearnerConfig c;
+    c.state_dims = k.state_dims;
+    c.action_min.assign(k.action_dims, 0.0);
+    c.action_max.assign(k.action_dims, 1.0);
+    c.memory_capacity = k.memory;
+    c.seed = 3;
+    const std::size_t before = g_live;
+    g_peak = g_live;
+    {
+      fido::KernelQLearner l(c);
+      fido::Rng world(7);
+      std::vector<double> s(k.state_dims);
+      for (std::size_t i = 0; i < k.memory + 40; ++i) {
+        for (double& v : s) v = world.uniform();
+        const auto a = l.choose_action(s);
+        l.reward(1.0 - std::abs(a[0] - s[0]), s);
+        (void)l.best_action(s);
+      }
+      const auto bytes = l.to_bytes();
+      EXPECT_GT(bytes.size(), 0u);
+    }
+    EXPECT_EQ(g_live, before) << "the learner leaked";
+    const std::size_t peak = g_peak - before, bound = fido::memory_bound(c);
+    EXPECT_LE(peak, bound) << "memory " << k.memory;
+    EXPECT_GE(2 * peak, bound) << "memory " << k.memory << ": peak " << peak << ", bound " << bound;
+    std::printf("kernel %zux%zu memory %zu: peak %zu bytes, bound %zu bytes\n", k.state_dims, k.action_dims,
+                k.memory, peak, bound);
+  }
+}
+#endif
 
 TEST(MemoryBound, RejectsAnInvalidConfig) {
   fido::ControlSystemConfig bad = flash_config(1);

@@ -182,6 +182,7 @@ struct Kind<fido::KernelQLearner> {
   static fido::KernelQLearnerConfig config(std::uint64_t seed) {
     fido::KernelQLearnerConfig c = LearnerTraits<fido::KernelQLearner>::config(seed);
     c.memory_capacity = 100;  // smaller than the training run: points have left the factor
+    c.change_window = 0;      // the random rewards of drive() would trip the change detector
     return c;
   }
 };

@@ -163,11 +163,13 @@ TEST(Learners, NamesAreStable) {
 
 TEST(Learners, TheTableOfKindsHasEveryKindOnceWithItsName) {
   const auto kinds = learner_kinds();
-  ASSERT_EQ(kinds.size(), 2u);
+  ASSERT_EQ(kinds.size(), 3u);
   EXPECT_EQ(kinds[0].kind, LearnerKind::fido);
   EXPECT_EQ(kinds[0].name, "fido");
   EXPECT_EQ(kinds[1].kind, LearnerKind::discrete);
   EXPECT_EQ(kinds[1].name, "discrete");
+  EXPECT_EQ(kinds[2].kind, LearnerKind::kernel);
+  EXPECT_EQ(kinds[2].name, "kernel");
   for (const auto& info : kinds) {
     EXPECT_EQ(kind_name(info.kind), info.name);
     EXPECT_EQ(learner_name({info.kind}), info.name);
@@ -185,6 +187,13 @@ TEST(Learners, AblationsBelongToTheirKind) {
   EXPECT_EQ(fido[4], Ablation::adadelta);
   EXPECT_TRUE(ablations_of(LearnerKind::discrete).empty());
   EXPECT_EQ(all_ablations().data(), fido.data());
+  const auto kernel = ablations_of(LearnerKind::kernel);
+  ASSERT_EQ(kernel.size(), 6u);
+  EXPECT_EQ(kernel[0], Ablation::local);
+  EXPECT_EQ(kernel[5], Ablation::forgetting);
+  EXPECT_NO_THROW(check_spec({LearnerKind::kernel, Ablation::optimism}));
+  EXPECT_THROW(check_spec({LearnerKind::kernel, Ablation::replay}), std::invalid_argument);
+  EXPECT_THROW(check_spec({LearnerKind::fido, Ablation::search}), std::invalid_argument);
   EXPECT_NO_THROW(check_spec({LearnerKind::fido, Ablation::temperature}));
   EXPECT_NO_THROW(check_spec({LearnerKind::discrete}));
   EXPECT_THROW(check_spec({LearnerKind::discrete, Ablation::temperature}),
@@ -193,14 +202,16 @@ TEST(Learners, AblationsBelongToTheirKind) {
 
 TEST(Learners, ParseTakesAllOneNameOrAListAndBothForOldScripts) {
   using Kinds = std::vector<LearnerKind>;
-  const Kinds every = {LearnerKind::fido, LearnerKind::discrete};
+  const Kinds every = {LearnerKind::fido, LearnerKind::discrete, LearnerKind::kernel};
+  const Kinds both = {LearnerKind::fido, LearnerKind::discrete};
   EXPECT_EQ(parse_learner_kinds("all"), every);
+  EXPECT_EQ(parse_learner_kinds("kernel"), Kinds{LearnerKind::kernel});
   EXPECT_EQ(parse_learner_kinds("fido"), Kinds{LearnerKind::fido});
   EXPECT_EQ(parse_learner_kinds("discrete"), Kinds{LearnerKind::discrete});
   EXPECT_EQ(parse_learner_kinds("discrete,fido"),
             (Kinds{LearnerKind::discrete, LearnerKind::fido}));
-  EXPECT_EQ(parse_learner_kinds("fido, discrete,fido"), every);  // repeats dropped
-  EXPECT_EQ(parse_learner_kinds("both"), every);
+  EXPECT_EQ(parse_learner_kinds("fido, discrete,fido"), both);  // repeats dropped
+  EXPECT_EQ(parse_learner_kinds("both"), both);
   EXPECT_EQ(parse_learner_kinds("discrete,all"), every);
 }
 
@@ -211,7 +222,7 @@ TEST(Learners, ParseRefusesAnUnknownOrEmptyNameListingTheValidOnes) {
       ADD_FAILURE() << "accepted '" << bad << "'";
     } catch (const std::invalid_argument& e) {
       const std::string message = e.what();
-      EXPECT_NE(message.find("valid: all, fido, discrete, both"), std::string::npos) << message;
+      EXPECT_NE(message.find("valid: all, fido, discrete, kernel, both"), std::string::npos) << message;
     }
   }
   try {

@@ -111,12 +111,13 @@ TEST(Cli, BenchPrintsTablesAndWritesJsonAndPlot) {
   EXPECT_TRUE(o.err.empty()) << o.err;  // no progress bar when stderr is not a terminal
   EXPECT_NE(o.out.find("Table 1: fido"), std::string::npos);
   EXPECT_NE(o.out.find("Table 1: discrete"), std::string::npos);
+  EXPECT_NE(o.out.find("Table 1: kernel"), std::string::npos);
   EXPECT_NE(o.out.find("Table 2"), std::string::npos);
   const auto doc = nlohmann::json::parse(read_file(dir / "r.json"));
   EXPECT_EQ(doc.at("runs"), 6);
   EXPECT_EQ(doc.at("cap"), 12);
   EXPECT_EQ(doc.at("base_seed"), 5);
-  ASSERT_EQ(doc.at("results").size(), 4u);
+  ASSERT_EQ(doc.at("results").size(), 6u);  // 2 tasks x 3 learners
   EXPECT_EQ(doc.at("results")[0].at("task"), "scripted");
   const std::string svg = read_file(dir / "r.svg");
   EXPECT_NE(svg.find("</svg>"), std::string::npos);
@@ -170,21 +171,25 @@ std::vector<std::string> learners_run(const std::vector<std::string>& args) {
 
 TEST(Cli, LearnerTakesAllOneNameAListOrBoth) {
   using Names = std::vector<std::string>;
-  EXPECT_EQ(learners_run({}), (Names{"fido", "discrete"}));  // the default is all
-  EXPECT_EQ(learners_run({"--learner", "all"}), (Names{"fido", "discrete"}));
+  EXPECT_EQ(learners_run({}), (Names{"fido", "discrete", "kernel"}));  // the default is all
+  EXPECT_EQ(learners_run({"--learner", "all"}), (Names{"fido", "discrete", "kernel"}));
+  EXPECT_EQ(learners_run({"--learner", "kernel"}), Names{"kernel"});
   EXPECT_EQ(learners_run({"--learner", "discrete"}), Names{"discrete"});
   EXPECT_EQ(learners_run({"--learner", "discrete,fido"}), (Names{"discrete", "fido"}));
   EXPECT_EQ(learners_run({"--learner", "both"}), (Names{"fido", "discrete"}));
   // --ablate adds the ablations of the kinds run, and discrete has none.
   EXPECT_EQ(learners_run({"--learner", "discrete", "--ablate"}), Names{"discrete"});
   EXPECT_EQ(learners_run({"--learner", "discrete,fido", "--ablate"}).size(), 7u);
+  EXPECT_EQ(learners_run({"--learner", "kernel", "--ablate"}),
+            (Names{"kernel", "kernel-no-local", "kernel-no-global", "kernel-no-search", "kernel-no-refresh",
+                   "kernel-no-optimism", "kernel-no-forgetting"}));
 }
 
 TEST(Cli, AnUnknownLearnerIsNamedWithTheValidOnes) {
   const Outcome o = run_cli({"bench", "--learner", "fido,genius"});
   EXPECT_EQ(o.code, fido::cli::kExitUsage);
   EXPECT_NE(o.err.find("--learner: unknown learner 'genius'"), std::string::npos) << o.err;
-  EXPECT_NE(o.err.find("valid: all, fido, discrete, both"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("valid: all, fido, discrete, kernel, both"), std::string::npos) << o.err;
 }
 
 TEST(Cli, RetrainAddsTheRetrainingTableAndJson) {
@@ -195,9 +200,10 @@ TEST(Cli, RetrainAddsTheRetrainingTableAndJson) {
   ASSERT_EQ(o.code, 0) << o.err;
   EXPECT_NE(o.out.find("Retraining"), std::string::npos) << o.out;
   const auto doc = nlohmann::json::parse(read_file(json));
-  ASSERT_EQ(doc.at("retraining").size(), 2u);  // scripted × {fido, discrete}
+  ASSERT_EQ(doc.at("retraining").size(), 3u);  // scripted × {fido, discrete, kernel}
   EXPECT_EQ(doc.at("retraining")[0].at("learner"), "fido");
   EXPECT_EQ(doc.at("retraining")[1].at("learner"), "discrete");
+  EXPECT_EQ(doc.at("retraining")[2].at("learner"), "kernel");
   const Outcome plain = run_cli({"bench", "--task", "scripted", "--runs", "3", "--cap", "10"});
   EXPECT_EQ(plain.out.find("Retraining"), std::string::npos);
   fs::remove_all(dir);
