@@ -31,18 +31,24 @@ void bind_stats(py::module_& m) {
   set_public_module(stats, "fido");
   stats
       .def_readonly("uncertainty", &LearnerStats::uncertainty,
-                    "Paper §3.2: mean squared change of the wires at the last reward.")
+                    "Paper §3.2: mean squared change of the wires at the last reward "
+                    "(KernelQLearner: its `uncertainty`, the posterior share of the prior sigma).")
       .def_readonly("temperature", &LearnerStats::temperature,
-                    "Eq. 7 exploration temperature now in use.")
-      .def_readonly("hidden_neurons", &LearnerStats::hidden_neurons)
-      .def_readonly("wires", &LearnerStats::wires, "ControlSystem: wires; DiscreteQLearner: 0.")
+                    "Eq. 7 exploration temperature now in use (KernelQLearner: its exploration "
+                    "weight).")
+      .def_readonly("hidden_neurons", &LearnerStats::hidden_neurons, "KernelQLearner: 0.")
+      .def_readonly("wires", &LearnerStats::wires,
+                    "ControlSystem: wires; DiscreteQLearner and KernelQLearner: 0.")
       .def_readonly("actions", &LearnerStats::actions,
-                    "DiscreteQLearner: discrete actions; ControlSystem: 0.")
-      .def_readonly("replay_size", &LearnerStats::replay_size, "Experiences held in replay memory.")
+                    "DiscreteQLearner: discrete actions; ControlSystem and KernelQLearner: 0.")
+      .def_readonly("replay_size", &LearnerStats::replay_size,
+                    "Experiences held in replay memory (KernelQLearner: the points its model "
+                    "keeps).")
       .def_readonly("rewards", &LearnerStats::rewards,
                     "reward() and learn() calls applied since construction or reset().")
       .def_readonly("architecture_changes", &LearnerStats::architecture_changes,
-                    "Architecture-search steps that changed the model.")
+                    "Architecture-search steps that changed the model (KernelQLearner: "
+                    "hyperparameter moves).")
       .def("__repr__", [](const LearnerStats& s) {
         return py::str(
                    "LearnerStats(uncertainty={!r}, temperature={!r}, hidden_neurons={}, wires={}, "

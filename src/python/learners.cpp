@@ -1,7 +1,15 @@
-// fido.Learner, fido.ControlSystem, fido.DiscreteQLearner and fido.action_grid.
+// fido.Learner, fido.ControlSystem, fido.DiscreteQLearner, fido.KernelQLearner, fido.action_grid,
+// and fido.load_learner / fido.learner_from_bytes (model files of any learner).
 #include <fido/control_system.h>
 #include <fido/discrete_q_learner.h>
+#include <fido/errors.h>
+#include <fido/kernel_q_learner.h>
+#include <fido/model_file.h>
 
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -79,6 +87,32 @@ ConfigFields<DiscreteQLearnerConfig> discrete_q_learner_fields() {
   };
 }
 
+ConfigFields<KernelQLearnerConfig> kernel_q_learner_fields() {
+  using C = KernelQLearnerConfig;
+  return {
+      FIDO_REQUIRED_FIELD(state_dims),
+      FIDO_REQUIRED_FIELD(action_min),
+      FIDO_REQUIRED_FIELD(action_max),
+      FIDO_FIELD(seed),
+      FIDO_FIELD(memory_capacity),
+      FIDO_FIELD(discount),
+      FIDO_FIELD(targets_per_reward),
+      FIDO_FIELD(state_length_scales),
+      FIDO_FIELD(action_length_scales),
+      FIDO_FIELD(linear_weights),
+      FIDO_FIELD(noise_variances),
+      FIDO_FIELD(state_degrees),
+      FIDO_FIELD(state_length_prior),
+      FIDO_FIELD(state_length_prior_width),
+      FIDO_FIELD(local_variance),
+      FIDO_FIELD(pure_action_weight),
+      FIDO_FIELD(search_points),
+      FIDO_FIELD(exploration),
+      FIDO_FIELD(change_window),
+      FIDO_FIELD(change_threshold),
+  };
+}
+
 constexpr const char* kControlSystemDoc =
     R"(Fido's control system: wire-fitted Q-learning with a neural network (the paper's learner).
 
@@ -105,6 +139,24 @@ constexpr const char* kDiscreteQLearnerDoc =
 `actions` is a list of actions of equal size (or a 2-D NumPy array). Every keyword below is a field
 of the C++ DiscreteQLearnerConfig (include/fido/discrete_q_learner.h); exploration is 'boltzmann'
 or 'epsilon_greedy'; trainer is a dict as for ControlSystem.)";
+
+constexpr const char* kKernelQLearnerDoc =
+    R"(The learner for few rewards: kernel (Gaussian-process) Q-learning over (state, action).
+
+    learner = KernelQLearner(state_dims=1, action_min=[0.0], action_max=[1.0], seed=7)
+    action = learner.choose_action([light])  # optimistic: the mean plus `exploration` sigmas
+    learner.reward(0.8, [light_after])
+
+It needs far fewer rewards than ControlSystem on the benchmark, at the price of memory that grows
+with the points it keeps (memory_capacity), so it is for robots with a Linux board. Every keyword
+below is a field of the C++ KernelQLearnerConfig (include/fido/kernel_q_learner.h documents each);
+only state_dims, action_min and action_max (at most 12 dimensions) are needed. The grids
+(state_length_scales, ..., state_degrees) are lists the hyperparameter search picks from.
+
+stats().temperature is the exploration weight and stats().architecture_changes counts the
+hyperparameter moves; there are no neurons or wires. Calls on one learner from several threads are
+serialised; reward() and learn() release the GIL. copy.copy, copy.deepcopy and pickle clone the
+whole learner.)";
 
 void bind_control_system(py::module_& m) {
   auto cls =
@@ -144,12 +196,77 @@ void bind_discrete_q_learner(py::module_& m) {
   set_public_module(m.attr("action_grid"), "fido");
 }
 
+void bind_kernel_q_learner(py::module_& m) {
+  auto cls = bind_learner<KernelQLearner>(m, "KernelQLearner", kKernelQLearnerDoc,
+                                          kernel_q_learner_fields());
+  bind_learn(cls);
+  bind_uncertainty(cls,
+                   "The posterior standard deviation of Q at the last action chosen, as a share of "
+                   "its prior standard deviation there: 1 knows nothing, 0 is certain. 1 before "
+                   "the first choice.");
+}
+
+// The Python object of a learner that fido::load_learner or fido::learner_from_bytes opened: an
+// object of its own class (ControlSystem, DiscreteQLearner or KernelQLearner). Needs the GIL.
+template <class L>
+bool hold_as(std::unique_ptr<Learner>& learner, py::object& out) {
+  auto* concrete = dynamic_cast<L*>(learner.get());
+  if (concrete == nullptr) return false;
+  out = py::cast(std::make_unique<Held<L>>(std::move(*concrete)));
+  return true;
+}
+
+py::object hold(std::unique_ptr<Learner> learner) {
+  py::object out;
+  if (hold_as<ControlSystem>(learner, out) || hold_as<DiscreteQLearner>(learner, out) ||
+      hold_as<KernelQLearner>(learner, out)) {
+    return out;
+  }
+  throw ModelError("<memory>: holds a kind of learner the Python package does not know");
+}
+
+void bind_model_files(py::module_& m) {
+  m.def(
+      "load_learner",
+      [](const std::filesystem::path& path) {
+        std::unique_ptr<Learner> learner;
+        {
+          const py::gil_scoped_release release;
+          learner = load_learner(path);
+        }
+        return hold(std::move(learner));
+      },
+      py::arg("path"),
+      "Loads the model in `path` (str or os.PathLike) of whichever learner wrote it, from Python "
+      "or C++: a ControlSystem, DiscreteQLearner or KernelQLearner that continues exactly where "
+      "the saved one stopped. Raises ModelError for a missing, truncated, corrupted or foreign "
+      "file.");
+  set_public_module(m.attr("load_learner"), "fido");
+  m.def(
+      "learner_from_bytes",
+      [](const py::buffer& data) {
+        const py::buffer_info info = data.request();
+        if (info.ndim != 1 || info.itemsize != 1 || (info.ndim == 1 && info.strides[0] != 1)) {
+          throw py::type_error("learner_from_bytes: data must be contiguous bytes");
+        }
+        const std::span<const std::uint8_t> bytes(static_cast<const std::uint8_t*>(info.ptr),
+                                                  static_cast<std::size_t>(info.size));
+        return hold(learner_from_bytes(bytes));
+      },
+      py::arg("data"),
+      "The learner in to_bytes()'s output (bytes, bytearray or memoryview) of any learner, as an "
+      "object of its own class. Raises ModelError for bad data.");
+  set_public_module(m.attr("learner_from_bytes"), "fido");
+}
+
 }  // namespace
 
 void bind_learners(py::module_& m) {
   bind_learner_interface(m);
   bind_control_system(m);
   bind_discrete_q_learner(m);
+  bind_kernel_q_learner(m);
+  bind_model_files(m);
 }
 
 }  // namespace fido::python

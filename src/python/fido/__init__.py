@@ -12,29 +12,37 @@ These are bindings of the C++ library (one implementation): models saved here lo
 reverse. It rebuilds the paper "A Universal Robot Control System using Reinforcement Learning with
 Limited Feedback".
 
-Learners: ControlSystem (the paper's wire-fitted Q-learner) and DiscreteQLearner (the baseline,
-with action_grid). fido.sim has the simulator's benchmark tasks. Bad arguments raise ValueError
-(or TypeError for a wrong type) and leave the learner unchanged; bad model data raises ModelError.
+Learners: ControlSystem (the paper's wire-fitted Q-learner), DiscreteQLearner (the baseline, with
+action_grid) and KernelQLearner (kernel Q-learning, for few rewards); load_learner and
+learner_from_bytes open a model of any of them. fido.sim has the simulator's benchmark tasks. Bad
+arguments raise ValueError (or TypeError for a wrong type) and leave the learner unchanged; bad
+model data raises ModelError.
 """
 
 from ._fido import (
     ControlSystem,
     DiscreteQLearner,
+    KernelQLearner,
     Learner,
     LearnerStats,
     ModelError,
     __version__,
     action_grid,
+    learner_from_bytes,
+    load_learner,
 )
 from . import sim
 
 __all__ = [
     "ControlSystem",
     "DiscreteQLearner",
+    "KernelQLearner",
     "Learner",
     "LearnerStats",
     "ModelError",
     "__version__",
     "action_grid",
+    "learner_from_bytes",
+    "load_learner",
     "sim",
 ]
