@@ -17,6 +17,16 @@ def discrete_flash_learner(seed=7, **config):
                                  **config)
 
 
+def kernel_flash_learner(seed=7, **config):
+    return fido.KernelQLearner(state_dims=1, action_min=[0.0], action_max=[1.0], seed=seed, **config)
+
+
+# The Flash learner of each kind, by the fixture's name for it and by class.
+MAKERS = {"control": flash_learner, "discrete": discrete_flash_learner, "kernel": kernel_flash_learner}
+MAKER_OF = {fido.ControlSystem: flash_learner, fido.DiscreteQLearner: discrete_flash_learner,
+            fido.KernelQLearner: kernel_flash_learner}
+
+
 def train_flash(learner, env_seed, rewards):
     """`rewards` choose_action/reward steps of Flash, with the light drawn by random.Random."""
     env = random.Random(env_seed)
@@ -34,10 +44,9 @@ def greedy(learner):
     return [float(learner.best_action([i / 10])[0]) for i in range(11)]
 
 
-@pytest.fixture(params=["control", "discrete"])
+@pytest.fixture(params=list(MAKERS))
 def learner(request):
     """A trained learner of each kind, with an action pending."""
-    make = flash_learner if request.param == "control" else discrete_flash_learner
-    trained = train_flash(make(seed=11), env_seed=5, rewards=40)
+    trained = train_flash(MAKERS[request.param](seed=11), env_seed=5, rewards=40)
     trained.choose_action([0.5])
     return trained

@@ -3,9 +3,10 @@
 //   and
 //                                             prints its greedy actions
 //   model_tool greedy KIND FILE               loads FILE and prints its greedy actions
-// KIND is control (fido::ControlSystem) or discrete (fido::DiscreteQLearner, 5-level grid). The
-// greedy actions are best_action({i / 10}) for i = 0..10, one a line, with 17 significant digits
-// (enough to round-trip a double exactly). Exits 2 on a usage error, 1 on any exception.
+// KIND is control (fido::ControlSystem), discrete (fido::DiscreteQLearner, 5-level grid) or kernel
+// (fido::KernelQLearner). The greedy actions are best_action({i / 10}) for i = 0..10, one a line,
+// with 17 significant digits (enough to round-trip a double exactly). Exits 2 on a usage error, 1
+// on any exception.
 #include <fido/fido.h>
 
 #include <cmath>
@@ -56,6 +57,16 @@ fido::DiscreteQLearner make(std::uint64_t seed) {
   return fido::DiscreteQLearner(c);
 }
 
+template <>
+fido::KernelQLearner make(std::uint64_t seed) {
+  fido::KernelQLearnerConfig c;
+  c.state_dims = 1;
+  c.action_min = {0.0};
+  c.action_max = {1.0};
+  c.seed = seed;
+  return fido::KernelQLearner(c);
+}
+
 template <class L>
 int run(const std::vector<std::string>& args) {
   if (args[0] == "train" && args.size() == 5) {
@@ -81,6 +92,7 @@ int main(int argc, char** argv) {
   try {
     if (args[1] == "control") return run<fido::ControlSystem>(args);
     if (args[1] == "discrete") return run<fido::DiscreteQLearner>(args);
+    if (args[1] == "kernel") return run<fido::KernelQLearner>(args);
     return run<fido::ControlSystem>({""});
   } catch (const std::exception& e) {
     std::fprintf(stderr, "model_tool: %s\n", e.what());

@@ -7,14 +7,21 @@ import numpy as np
 import pytest
 
 import fido
-from conftest import discrete_flash_learner, flash_learner
+from conftest import MAKERS, discrete_flash_learner, flash_learner, kernel_flash_learner
+
+# The C++ learners word three rules differently: ControlSystem and DiscreteQLearner say "state has
+# 2 values, expected 1", "not finite" and "no action", KernelQLearner "expected state_dims = 1",
+# "is not a finite number" and "without a pending action".
+EXPECTED_1 = "expected (state_dims = )?1"
+NOT_FINITE = "not (a )?finite"
+NO_ACTION = "no action|without a pending action"
 
 # (bad state, exception, what the message says)
 BAD_STATES = [
-    ([0.1, 0.2], ValueError, "state has 2 values, expected 1"),
-    ([], ValueError, "state has 0 values, expected 1"),
-    ([math.nan], ValueError, "not finite"),
-    (np.array([np.inf]), ValueError, "not finite"),
+    ([0.1, 0.2], ValueError, "state has 2 values, " + EXPECTED_1),
+    ([], ValueError, "state has 0 values, " + EXPECTED_1),
+    ([math.nan], ValueError, NOT_FINITE),
+    (np.array([np.inf]), ValueError, NOT_FINITE),
     ([[0.5]], TypeError, r"state\[0\] must be a number"),
     (np.array([[0.5]]), ValueError, "one-dimensional"),
     (0.5, ValueError, "one-dimensional"),
@@ -57,10 +64,11 @@ def test_reward_rejects_a_bad_reward_and_changes_nothing(learner, reward, error,
     assert learner.to_bytes() == before
 
 
-def test_reward_without_a_pending_action_changes_nothing():
-    learner = flash_learner()
+@pytest.mark.parametrize("kind", MAKERS)
+def test_reward_without_a_pending_action_changes_nothing(kind):
+    learner = MAKERS[kind]()
     before = learner.to_bytes()
-    with pytest.raises(ValueError, match="no action"):
+    with pytest.raises(ValueError, match=NO_ACTION):
         learner.reward(1.0, [0.5])
     assert learner.to_bytes() == before
 
@@ -70,13 +78,14 @@ def test_reward_without_a_pending_action_changes_nothing():
     (([0.5], [0.5, 0.1], 1.0, [0.5]), ValueError, "action"),
     (([0.5], [math.nan], 1.0, [0.5]), ValueError, "action"),
     (([0.5], [0.5], math.nan, [0.5]), ValueError, "reward"),
-    (([0.5], [0.5], 1.0, [math.inf]), ValueError, "not finite"),
+    (([0.5], [0.5], 1.0, [math.inf]), ValueError, NOT_FINITE),
     (([0.5], "a", 1.0, [0.5]), TypeError, r"action must be a sequence of numbers \(.*\), not str"),
     (([0.5], [0.5], "1", [0.5]), TypeError, "reward must be a real number"),
     (([0.5], [0.5], 1.0, None), TypeError, "new_state"),
 ])
-def test_learn_rejects_bad_input_and_changes_nothing(args, error, message):
-    learner = flash_learner()
+@pytest.mark.parametrize("make", [flash_learner, kernel_flash_learner])
+def test_learn_rejects_bad_input_and_changes_nothing(make, args, error, message):
+    learner = make()
     learner.choose_action([0.5])
     before = learner.to_bytes()
     with pytest.raises(error, match=message):
@@ -141,6 +150,41 @@ def test_discrete_q_learner_rejects_a_bad_config(keywords, error, message):
         fido.DiscreteQLearner(**{"state_dims": 1, "actions": [[0.0], [1.0]], **keywords})
 
 
+@pytest.mark.parametrize("keywords,error,message", [
+    (dict(discout=0.3), TypeError, "unexpected keyword argument 'discout'; did you mean 'discount'"),
+    (dict(discount=1.0), ValueError, r"KernelQLearnerConfig.discount = 1.*must be in \[0, 1\)"),
+    (dict(discount="0.7"), TypeError, "discount must be a real number, not str"),
+    (dict(memory_capacity=1), ValueError, r"memory_capacity = 1.*must be in \[2, 1024\]"),
+    (dict(memory_capacity=-1), ValueError, "memory_capacity = -1: must be >= 0"),
+    (dict(memory_capacity=64.0), TypeError, "memory_capacity must be an int, not float"),
+    (dict(targets_per_reward=200), ValueError, "targets_per_reward"),
+    (dict(state_length_scales=[]), ValueError, "state_length_scales"),
+    (dict(state_length_scales=[0.1, -0.2]), ValueError, r"state_length_scales\[1\]"),
+    (dict(state_length_scales="0.1"), TypeError, "state_length_scales must be a sequence of numbers"),
+    (dict(noise_variances=[1e-9]), ValueError, "noise_variances"),
+    (dict(state_degrees=[5]), ValueError, r"state_degrees\[0\]"),
+    (dict(state_degrees=[2.0]), TypeError, r"state_degrees\[0\] must be an int"),
+    (dict(exploration="optimistic"), TypeError, "exploration must be a real number, not str"),
+    (dict(exploration=-1.0), ValueError, "exploration"),
+    (dict(seed=2**64), ValueError, "seed = 18446744073709551616: must be < 2\\*\\*64"),
+    (dict(action_min=[0.0] * 13, action_max=[1.0] * 13), ValueError, "at most 12"),
+    (dict(action_max=[0.0]), ValueError, "action_max.*must be greater than action_min"),
+    (dict(hidden_layers=[12]), TypeError, "unexpected keyword argument 'hidden_layers'"),
+])
+def test_kernel_q_learner_rejects_a_bad_config(keywords, error, message):
+    with pytest.raises(error, match=message):
+        fido.KernelQLearner(**{**REQUIRED, **keywords})
+
+
+@pytest.mark.parametrize("missing", ["state_dims", "action_min", "action_max"])
+def test_kernel_q_learner_needs_its_required_keywords(missing):
+    keywords = {k: v for k, v in REQUIRED.items() if k != missing}
+    with pytest.raises(TypeError, match=f"missing required keyword argument: '{missing}'"):
+        fido.KernelQLearner(**keywords)
+    with pytest.raises(TypeError):
+        fido.KernelQLearner(1, [0.0], [1.0])
+
+
 def test_action_grid_rejects_bad_arguments():
     with pytest.raises(ValueError, match="empty box"):
         fido.action_grid([1.0], [1.0], 3)
@@ -167,5 +211,38 @@ def test_bad_model_data_raises_model_error(tmp_path):
         flash_learner().save(tmp_path / "no-such-folder" / "model.fido")
     with pytest.raises(TypeError):
         fido.ControlSystem.from_bytes("not bytes")
+    kernel = kernel_flash_learner().to_bytes()
+    with pytest.raises(fido.ModelError, match="<memory>"):
+        fido.KernelQLearner.from_bytes(kernel[:-3])
+    with pytest.raises(fido.ModelError):
+        fido.KernelQLearner.from_bytes(good)  # a ControlSystem's model
+    with pytest.raises(fido.ModelError):
+        fido.ControlSystem.from_bytes(kernel)
+    with pytest.raises(fido.ModelError, match="missing.fido"):
+        fido.KernelQLearner.load(missing)
+    with pytest.raises(fido.ModelError):
+        kernel_flash_learner().save(tmp_path / "no-such-folder" / "model.fido")
     assert issubclass(fido.ModelError, Exception) and not issubclass(fido.ModelError, ValueError)
     assert fido.ModelError.__module__ == "fido"
+
+
+def test_model_files_of_any_kind_reject_bad_data(tmp_path):
+    for make in MAKERS.values():
+        data = make().to_bytes()
+        with pytest.raises(fido.ModelError, match="<memory>"):
+            fido.learner_from_bytes(data[:-3])
+        corrupted = bytearray(data)
+        corrupted[len(corrupted) // 2] ^= 0x40
+        with pytest.raises(fido.ModelError, match="<memory>"):
+            fido.learner_from_bytes(corrupted)
+    with pytest.raises(fido.ModelError, match="<memory>"):
+        fido.learner_from_bytes(b"not a model")
+    with pytest.raises(fido.ModelError, match="missing.fido"):
+        fido.load_learner(tmp_path / "missing.fido")
+    (tmp_path / "junk.fido").write_bytes(b"\0" * 64)
+    with pytest.raises(fido.ModelError, match="junk.fido"):
+        fido.load_learner(str(tmp_path / "junk.fido"))
+    with pytest.raises(TypeError):
+        fido.learner_from_bytes("not bytes")
+    with pytest.raises(TypeError):
+        fido.load_learner(None)

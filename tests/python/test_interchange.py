@@ -6,9 +6,10 @@ import subprocess
 import pytest
 
 import fido
-from conftest import discrete_flash_learner, flash_learner, greedy, train_flash
+from conftest import discrete_flash_learner, flash_learner, greedy, kernel_flash_learner, train_flash
 
-KINDS = {"control": (fido.ControlSystem, flash_learner), "discrete": (fido.DiscreteQLearner, discrete_flash_learner)}
+KINDS = {"control": (fido.ControlSystem, flash_learner), "discrete": (fido.DiscreteQLearner, discrete_flash_learner),
+         "kernel": (fido.KernelQLearner, kernel_flash_learner)}
 
 
 def model_tool(*args):
@@ -39,11 +40,17 @@ def test_a_model_saved_from_cpp_loads_in_python(kind, tmp_path):
     assert greedy(learner) == cpp_greedy
     # and through bytes, as a board that keeps the model in flash would hand it over
     assert greedy(cls.from_bytes((tmp_path / "cpp.fido").read_bytes())) == cpp_greedy
+    # and as whatever kind the file holds
+    opened = fido.load_learner(tmp_path / "cpp.fido")
+    assert type(opened) is cls and greedy(opened) == cpp_greedy
+    assert type(fido.learner_from_bytes((tmp_path / "cpp.fido").read_bytes())) is cls
 
 
-def test_the_same_seed_learns_the_same_in_python_and_cpp(tmp_path):
+@pytest.mark.parametrize("kind", ["control", "kernel"])
+def test_the_same_seed_learns_the_same_in_python_and_cpp(kind, tmp_path):
     """Not a persistence check: a fresh learner and its config are the same object on both sides,
     so the untrained greedy policy agrees to the last bit."""
-    cpp_greedy = model_tool("train", "control", 4, 0, tmp_path / "fresh.fido")
-    assert greedy(flash_learner(seed=4)) == cpp_greedy
-    assert (tmp_path / "fresh.fido").read_bytes() == flash_learner(seed=4).to_bytes()
+    _, make = KINDS[kind]
+    cpp_greedy = model_tool("train", kind, 4, 0, tmp_path / "fresh.fido")
+    assert greedy(make(seed=4)) == cpp_greedy
+    assert (tmp_path / "fresh.fido").read_bytes() == make(seed=4).to_bytes()

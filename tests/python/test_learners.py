@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import fido
-from conftest import discrete_flash_learner, flash_learner, greedy, train_flash
+from conftest import MAKER_OF, discrete_flash_learner, flash_learner, greedy, kernel_flash_learner, train_flash
 
 
 def test_version_is_the_cpp_librarys():
@@ -26,8 +26,9 @@ def test_choose_action_accepts_lists_tuples_and_arrays_and_returns_an_array(stat
     np.testing.assert_array_equal(action, reference)
 
 
-def test_choose_action_stays_in_the_box():
-    learner = fido.ControlSystem(state_dims=2, action_min=[-30, 5], action_max=[30, 6], seed=3)
+@pytest.mark.parametrize("cls", [fido.ControlSystem, fido.KernelQLearner])
+def test_choose_action_stays_in_the_box(cls):
+    learner = cls(state_dims=2, action_min=[-30, 5], action_max=[30, 6], seed=3)
     for i in range(50):
         a = learner.choose_action([np.sin(i), np.cos(i)])
         assert a.shape == (2,) and -30 <= a[0] <= 30 and 5 <= a[1] <= 6
@@ -66,8 +67,9 @@ def test_reward_takes_numpy_scalars_and_ints(learner):
     assert learner.stats().rewards == 42
 
 
-def test_learn_learns_and_keeps_the_pending_action():
-    learner = train_flash(flash_learner(), env_seed=3, rewards=10)
+@pytest.mark.parametrize("make", [flash_learner, kernel_flash_learner])
+def test_learn_learns_and_keeps_the_pending_action(make):
+    learner = train_flash(make(), env_seed=3, rewards=10)
     learner.choose_action([0.5])
     learner.learn([0.1], [0.1], 1.0, [0.7])
     learner.learn(np.array([0.9]), (0.9,), np.float64(1.0), [0.2])
@@ -76,20 +78,20 @@ def test_learn_learns_and_keeps_the_pending_action():
     assert learner.stats().rewards == 13
 
 
-def test_learn_clamps_the_action_into_the_box():
-    clamped = flash_learner()
+@pytest.mark.parametrize("make", [flash_learner, kernel_flash_learner])
+def test_learn_clamps_the_action_into_the_box(make):
+    clamped = make()
     clamped.learn([0.5], [7.0], 1.0, [0.5])
-    at_edge = flash_learner()
+    at_edge = make()
     at_edge.learn([0.5], [1.0], 1.0, [0.5])
     assert clamped.to_bytes() == at_edge.to_bytes()
 
 
 def test_reset_behaves_as_newly_constructed(learner):
     learner.reset()
-    with pytest.raises(ValueError, match="no action"):
+    with pytest.raises(ValueError, match="no action|without a pending action"):
         learner.reward(0.5, [0.5])  # the pending action went with everything else
-    make = flash_learner if isinstance(learner, fido.ControlSystem) else discrete_flash_learner
-    fresh = make(seed=11)
+    fresh = MAKER_OF[type(learner)](seed=11)
     assert learner.stats().rewards == 0 and learner.stats().replay_size == 0
     assert greedy(learner) == greedy(fresh)
     assert [learner.choose_action([v])[0] for v in (0.1, 0.6)] == [fresh.choose_action([v])[0] for v in (0.1, 0.6)]
@@ -112,6 +114,14 @@ def test_stats_describe_each_learner():
                               "20 experiences in memory>")
     assert repr(control) == ("<fido.ControlSystem after 20 rewards: 12 hidden neurons, 4 wires, "
                              "20 experiences in memory>")
+    kernel = train_flash(kernel_flash_learner(), env_seed=1, rewards=20)
+    k = kernel.stats()
+    assert (k.rewards, k.replay_size, k.hidden_neurons, k.wires, k.actions) == (20, 20, 0, 0, 0)
+    assert k.temperature == 1.0  # the exploration weight
+    assert k.uncertainty == kernel.uncertainty and 0.0 <= kernel.uncertainty <= 1.0
+    assert repr(kernel) == "<fido.KernelQLearner after 20 rewards: 20 experiences in memory>"
+    full = train_flash(kernel_flash_learner(memory_capacity=8), env_seed=1, rewards=20)
+    assert full.stats().replay_size == 8  # the oldest points leave
 
 
 def test_uncertainty_and_temperature_follow_rewards():
@@ -122,6 +132,16 @@ def test_uncertainty_and_temperature_follow_rewards():
     learner.reward(-1.0, [0.5])
     assert learner.uncertainty != initial
     assert learner.temperature == pytest.approx(min(max(10.0 * learner.uncertainty, 0.08), 1.0))
+
+
+def test_kernel_uncertainty_falls_where_it_has_data():
+    learner = kernel_flash_learner()
+    assert learner.uncertainty == learner.stats().uncertainty == 1.0  # before the first choice
+    learner.choose_action([0.5])
+    assert learner.uncertainty == pytest.approx(1.0)  # no data yet: the prior
+    train_flash(learner, env_seed=6, rewards=15)
+    learner.choose_action([0.5])
+    assert learner.uncertainty < 0.9
 
 
 def test_adapt_architecture_needs_experiences_first():
@@ -148,6 +168,17 @@ def test_keywords_set_the_config_and_config_rebuilds_it():
     discrete = discrete_flash_learner(exploration="epsilon_greedy", epsilon=0.2, replays_per_reward=4)
     assert fido.DiscreteQLearner(**discrete.config).to_bytes() == discrete.to_bytes()
     assert discrete.config["actions"] == [[0.0], [0.25], [0.5], [0.75], [1.0]]
+    kernel = kernel_flash_learner(memory_capacity=64, discount=0.5, state_length_scales=(0.2, 0.4),
+                                  state_degrees=np.array([1, 2]), noise_variances=np.array([0.02]),
+                                  exploration=0.5, change_window=0, seed=2**64 - 1)
+    config = kernel.config
+    assert config["memory_capacity"] == 64 and config["discount"] == 0.5
+    assert config["state_length_scales"] == [0.2, 0.4] and config["state_degrees"] == [1, 2]
+    assert config["noise_variances"] == [0.02] and config["exploration"] == 0.5
+    assert config["change_window"] == 0 and config["seed"] == 2**64 - 1
+    assert config["action_length_scales"] == [0.7, 1.4]  # left out: the C++ default
+    rebuilt = fido.KernelQLearner(**config)
+    assert rebuilt.config == config and rebuilt.to_bytes() == kernel.to_bytes()
 
 
 def test_action_grid_spans_the_box():
@@ -159,13 +190,15 @@ def test_action_grid_spans_the_box():
 
 
 def test_learner_is_the_common_base():
-    assert isinstance(flash_learner(), fido.Learner) and isinstance(discrete_flash_learner(), fido.Learner)
+    for make in (flash_learner, discrete_flash_learner, kernel_flash_learner):
+        assert isinstance(make(), fido.Learner)
     with pytest.raises(TypeError):
         fido.Learner()
 
 
 def test_help_shows_every_keyword_with_its_default():
-    for cls, learner in ((fido.ControlSystem, flash_learner()), (fido.DiscreteQLearner, discrete_flash_learner())):
+    for cls, make in MAKER_OF.items():
+        learner = make()
         text = pydoc.render_doc(cls, renderer=pydoc.plaintext)
         for name, value in learner.config.items():
             if name in ("state_dims", "action_min", "action_max", "actions"):

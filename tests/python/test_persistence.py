@@ -79,3 +79,16 @@ def test_deepcopy_of_a_container_clones_the_learners(learner):
     copies = copy.deepcopy([learner, {"again": learner}])
     assert copies[0] is copies[1]["again"] and copies[0] is not learner
     assert copies[0].to_bytes() == learner.to_bytes()
+
+
+@pytest.mark.parametrize("open_any", [
+    lambda path: fido.load_learner(path),
+    lambda path: fido.load_learner(str(path)),
+    lambda path: fido.learner_from_bytes(path.read_bytes()),
+    lambda path: fido.learner_from_bytes(bytearray(path.read_bytes())),
+], ids=["load_learner(Path)", "load_learner(str)", "learner_from_bytes(bytes)",
+        "learner_from_bytes(bytearray)"])
+def test_a_model_of_any_kind_opens_as_its_own_class(learner, tmp_path, open_any):
+    path = tmp_path / "model.fido"
+    learner.save(path)
+    assert_same_learner(learner, open_any(path))  # the same class, and it continues exactly

@@ -32,7 +32,8 @@ def test_the_package_ships_its_stubs():
 
 
 @pytest.mark.parametrize("stub,module,names", [
-    ("__init__.pyi", fido, ["Learner", "LearnerStats", "ControlSystem", "DiscreteQLearner", "ModelError"]),
+    ("__init__.pyi", fido, ["Learner", "LearnerStats", "ControlSystem", "DiscreteQLearner", "KernelQLearner",
+                                  "ModelError"]),
     ("sim.pyi", fido.sim, ["Task"]),
 ])
 def test_stub_classes_have_the_runtime_methods(stub, module, names):
@@ -50,6 +51,7 @@ def test_stub_classes_have_the_runtime_methods(stub, module, names):
 @pytest.mark.parametrize("cls,required", [
     (fido.ControlSystem, dict(state_dims=1, action_min=[0.0], action_max=[1.0])),
     (fido.DiscreteQLearner, dict(state_dims=1, actions=[[0.0], [1.0]])),
+    (fido.KernelQLearner, dict(state_dims=1, action_min=[0.0], action_max=[1.0])),
 ])
 def test_stub_keywords_are_the_config_fields_with_their_defaults(cls, required):
     classes, _ = stub_classes("__init__.pyi")

@@ -6,7 +6,7 @@ import threading
 import pytest
 
 import fido
-from conftest import flash_learner, train_flash
+from conftest import flash_learner, kernel_flash_learner, train_flash
 
 
 @pytest.fixture
@@ -22,6 +22,12 @@ def heavy_learner(rewards):
     """Heavy rewards (many replays, many wire steps), so that each call lasts milliseconds."""
     return train_flash(flash_learner(replay_min=400, replay_max=400, wire_steps=50,
                                      architecture_search=False), env_seed=1, rewards=rewards)
+
+
+def heavy_kernel_learner(rewards):
+    """A kernel learner whose every reward refreshes many targets over a large memory."""
+    return train_flash(kernel_flash_learner(memory_capacity=512, targets_per_reward=64, search_points=256),
+                       env_seed=1, rewards=rewards)
 
 
 def runs_meanwhile(work):
@@ -56,6 +62,19 @@ def test_reward_releases_the_gil(long_switch_interval):
     assert learner.stats().rewards == 15
 
 
+def test_kernel_reward_and_learn_release_the_gil(long_switch_interval):
+    learner = heavy_kernel_learner(60)
+
+    def robot_loop():
+        for _ in range(10):
+            learner.choose_action([0.5])
+            learner.reward(0.5, [0.5])
+
+    assert runs_meanwhile(robot_loop)
+    assert runs_meanwhile(lambda: [learner.learn([0.2], [0.2], 1.0, [0.3]) for _ in range(10)])
+    assert learner.stats().rewards == 80
+
+
 def test_learn_and_adapt_architecture_release_the_gil(long_switch_interval):
     learner = heavy_learner(40)
     assert runs_meanwhile(lambda: [learner.learn([0.2], [0.2], 1.0, [0.3]) for _ in range(10)])
@@ -66,12 +85,15 @@ def test_a_call_that_holds_the_gil_is_detected(long_switch_interval):
     """The check itself can fail: best_action() keeps the GIL, and so does pure Python."""
     learner = heavy_learner(5)
     assert not runs_meanwhile(lambda: [learner.best_action([0.5]) for _ in range(2000)])
+    kernel = heavy_kernel_learner(20)
+    assert not runs_meanwhile(lambda: [kernel.best_action([0.5]) for _ in range(50)])
     assert not runs_meanwhile(lambda: sum(range(2_000_000)))
 
 
-def test_calls_from_many_threads_are_serialised():
-    learner = flash_learner()
-    twin = flash_learner()
+@pytest.mark.parametrize("make", [flash_learner, kernel_flash_learner])
+def test_calls_from_many_threads_are_serialised(make):
+    learner = make()
+    twin = make()
     errors = []
     steps = 150
 
@@ -89,7 +111,9 @@ def test_calls_from_many_threads_are_serialised():
             for _ in range(600):
                 learner.best_action([0.5])
                 learner.stats()
-                _ = learner.uncertainty, learner.temperature
+                _ = learner.uncertainty, learner.config
+                if isinstance(learner, fido.ControlSystem):
+                    _ = learner.temperature
                 learner.to_bytes()
         except Exception as e:  # noqa: BLE001
             errors.append(e)
