@@ -8,6 +8,7 @@ the learner on that one, uncounted.
 
     python3 train_sim.py --task drive --runs 5
     python3 train_sim.py --task flash --learner discrete
+    python3 train_sim.py --task line --learner kernel
 """
 import argparse
 import statistics
@@ -21,6 +22,9 @@ def make_learner(kind, task, seed):
     if kind == "fido":
         return fido.ControlSystem(state_dims=task.state_dims, action_min=task.action_min,
                                   action_max=task.action_max, seed=seed)
+    if kind == "kernel":
+        return fido.KernelQLearner(state_dims=task.state_dims, action_min=task.action_min,
+                                   action_max=task.action_max, seed=seed)
     grid = fido.action_grid(task.action_min, task.action_max, 5)
     return fido.DiscreteQLearner(state_dims=task.state_dims, actions=grid, seed=seed)
 
@@ -44,7 +48,7 @@ def train(task, learner, seed, cap):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--task", default="drive", choices=fido.sim.task_names())
-    parser.add_argument("--learner", default="fido", choices=["fido", "discrete"])
+    parser.add_argument("--learner", default="fido", choices=["fido", "discrete", "kernel"])
     parser.add_argument("--runs", type=int, default=5, help="seeded runs (seeds 1..runs)")
     parser.add_argument("--cap", type=int, default=500, help="reward iterations per run at most")
     args = parser.parse_args(argv)

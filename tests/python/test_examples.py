@@ -56,3 +56,9 @@ def test_train_sim_runs_the_discrete_baseline():
     code, out = run("train_sim.py", "--task", "flash", "--learner", "discrete", "--runs", 1, "--cap", 20)
     assert "flash, discrete:" in out and "DiscreteQLearner" in out
     assert code in (0, 1)
+
+
+def test_train_sim_runs_the_kernel_learner():
+    code, out = run("train_sim.py", "--task", "flash", "--learner", "kernel", "--runs", 2, "--cap", 100)
+    assert code == 0, out
+    assert re.search(r"flash, kernel: 2/2 solved, median \d+", out) and "KernelQLearner" in out, out
