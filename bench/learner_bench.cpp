@@ -37,6 +37,13 @@
 // The DiscreteQLearner baseline uses a 5-level grid over the same box (fido::action_grid), i.e.
 // 5^action_dims discrete actions.
 //
+// The kernel learner (fido::KernelQLearner, default config) has BM_KernelQ_Choose only, the C++
+// side of the Python bindings' per-call cost (bench/python/binding_overhead.py --learner kernel):
+// choose_action() for the state the last reward() was given, the robot loop's call, whose action
+// reward() prepared (a comparison and a copy). A choose_action() for any other state is a full
+// optimistic action search, whose cost depends on the points the learner keeps, so two learners
+// warmed up on different random states (C++ and Python) would differ by far more than a binding.
+//
 // Suggested run:
 //   fido_bench_micro --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <algorithm>
@@ -126,6 +133,15 @@ fido::DiscreteQLearner make_discrete(Shape shape) {
   return fido::DiscreteQLearner(config);
 }
 
+fido::KernelQLearner make_kernel(Shape shape) {
+  fido::KernelQLearnerConfig config;  // defaults otherwise
+  config.state_dims = shape.state_dims;
+  config.action_min.assign(shape.action_dims, 0.0);
+  config.action_max.assign(shape.action_dims, 1.0);
+  config.seed = 1;
+  return fido::KernelQLearner(config);
+}
+
 // One step of the task: choose for `state`, reward it, observe `next`. Returns the next state.
 std::span<const double> step(fido::Learner& learner, StatePool& pool, std::span<const double> state) {
   const std::vector<double> action = learner.choose_action(state);
@@ -163,6 +179,21 @@ void bench_choose(benchmark::State& st, MakeLearner make) {
   const std::uint64_t rewards_before = learner.stats().rewards;
   for (auto _ : st) {
     std::vector<double> action = learner.choose_action(pool.next());
+    benchmark::DoNotOptimize(action.data());
+    benchmark::ClobberMemory();
+  }
+  report_state(st, learner, rewards_before);
+}
+
+// choose_action() for the state the last reward() prepared the action for, again and again.
+template <typename MakeLearner>
+void bench_choose_prepared(benchmark::State& st, MakeLearner make) {
+  auto learner = make(shape_of(st));
+  StatePool pool(shape_of(st).state_dims, 42);
+  const std::span<const double> state = warm_up(learner, pool);
+  const std::uint64_t rewards_before = learner.stats().rewards;
+  for (auto _ : st) {
+    std::vector<double> action = learner.choose_action(state);
     benchmark::DoNotOptimize(action.data());
     benchmark::ClobberMemory();
   }
@@ -225,6 +256,7 @@ void BM_ControlSystem_Step(benchmark::State& st) { bench_step(st, make_control_s
 void BM_DiscreteQ_Choose(benchmark::State& st) { bench_choose(st, make_discrete); }
 void BM_DiscreteQ_Reward(benchmark::State& st) { bench_reward(st, make_discrete); }
 void BM_DiscreteQ_Step(benchmark::State& st) { bench_step(st, make_discrete); }
+void BM_KernelQ_Choose(benchmark::State& st) { bench_choose_prepared(st, make_kernel); }
 
 void shapes(benchmark::internal::Benchmark* b) {
   b->ArgNames({"state_dims", "action_dims"});
@@ -241,6 +273,7 @@ BENCHMARK(BM_ControlSystem_Step)->Apply(shapes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DiscreteQ_Choose)->Apply(shapes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DiscreteQ_Reward)->Apply(shapes)->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DiscreteQ_Step)->Apply(shapes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_KernelQ_Choose)->Apply(shapes)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

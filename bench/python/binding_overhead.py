@@ -1,16 +1,21 @@
 #!/usr/bin/env python3
 """The Python bindings' cost per call: choose_action() from Python against the same call in C++.
 
-Each shape's ControlSystem (state dims x action dims, every action box [0, 1], default config) is
-warmed up with 300 choose_action + reward steps of bench/learner_bench.cpp's task (action j copies
-state j % dims), as the C++ micro-benchmark does, so both time a learner in the same state. Then
-choose_action is timed for a state passed as a list, a tuple and a NumPy array, cycling through
-1024 pre-drawn states: the median over --repetitions of --calls calls each. With --cxx, the C++
-figure is BM_ControlSystem_Choose of fido_bench_micro (median of 5 repetitions) and the overhead is
-the difference. The target is an overhead of at most 3 us. Times are this thread's CPU time (both
+Each shape's ControlSystem (or KernelQLearner, with --learner kernel; state dims x action dims,
+every action box [0, 1], default config) is warmed up with 300 choose_action + reward steps of
+bench/learner_bench.cpp's task (action j copies state j % dims), as the C++ micro-benchmark does,
+so both time a learner in the same state. Then choose_action is timed for a state passed as a
+list, a tuple and a NumPy array, cycling through 1024 pre-drawn states: the median over
+--repetitions of --calls calls each. With --cxx, the C++ figure is BM_ControlSystem_Choose
+(BM_KernelQ_Choose) of fido_bench_micro (median of 5 repetitions) and the overhead is the
+difference. The kernel learner is timed on the state its last reward() was given, on both sides:
+the robot loop's call, whose action reward() prepared; any other state costs a full action search
+whose time depends on the points the learner keeps, which two learners warmed up on different
+random states do not share (the C++ side's states come from fido::Rng). The target is an overhead of at most 3 us. Times are this thread's CPU time (both
 sides), which a shared machine's other load disturbs far less than wall time; --wall for wall time.
 
     python3 bench/python/binding_overhead.py --cxx build/bench/fido_bench_micro
+    python3 bench/python/binding_overhead.py --cxx build/bench/fido_bench_micro --learner kernel
 (with PYTHONPATH=build/python, or the package installed).
 """
 import argparse
@@ -28,11 +33,14 @@ import fido
 
 WARMUP = 300
 POOL = 1024
+# --learner: the Python class and its C++ micro-benchmark.
+LEARNERS = {"fido": (fido.ControlSystem, "BM_ControlSystem_Choose"),
+            "kernel": (fido.KernelQLearner, "BM_KernelQ_Choose")}
 
 
-def warmed_learner(state_dims, action_dims, seed=1):
-    learner = fido.ControlSystem(state_dims=state_dims, action_min=[0.0] * action_dims,
-                                 action_max=[1.0] * action_dims, seed=seed)
+def warmed_learner(cls, state_dims, action_dims, seed=1):
+    learner = cls(state_dims=state_dims, action_min=[0.0] * action_dims,
+                  action_max=[1.0] * action_dims, seed=seed)
     rng = random.Random(seed)
     state = [rng.random() for _ in range(state_dims)]
     for _ in range(WARMUP):
@@ -40,7 +48,7 @@ def warmed_learner(state_dims, action_dims, seed=1):
         error = sum(abs(action[j] - state[j % state_dims]) for j in range(action_dims))
         state = [rng.random() for _ in range(state_dims)]
         learner.reward(1.0 - 2.0 * error / action_dims, state)
-    return learner, rng
+    return learner, rng, state
 
 
 def time_per_call(function, states, calls, repetitions, timer):
@@ -52,8 +60,8 @@ def time_per_call(function, states, calls, repetitions, timer):
     return statistics.median(times) / calls
 
 
-def cxx_choose_us(binary, state_dims, action_dims, wall):
-    name = f"BM_ControlSystem_Choose/state_dims:{state_dims}/action_dims:{action_dims}"
+def cxx_choose_us(binary, benchmark, state_dims, action_dims, wall):
+    name = f"{benchmark}/state_dims:{state_dims}/action_dims:{action_dims}"
     out = subprocess.run([binary, f"--benchmark_filter=^{name}$", "--benchmark_repetitions=5",
                           "--benchmark_report_aggregates_only=true", "--benchmark_format=json"],
                          capture_output=True, text=True, check=True).stdout
@@ -68,6 +76,8 @@ def cxx_choose_us(binary, state_dims, action_dims, wall):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cxx", help="fido_bench_micro, for the C++ figure")
+    parser.add_argument("--learner", default="fido", choices=list(LEARNERS),
+                        help="fido: ControlSystem; kernel: KernelQLearner")
     parser.add_argument("--shapes", default="1x1,16x1,4x4", help="state x action dims, comma separated")
     parser.add_argument("--calls", type=int, default=20000)
     parser.add_argument("--repetitions", type=int, default=5)
@@ -77,7 +87,9 @@ def main(argv=None):
     if args.quick:
         args.calls, args.repetitions = 200, 1
 
-    print(f"fido {fido.__version__}, Python {sys.version.split()[0]}, NumPy {np.__version__}; "
+    cls, benchmark = LEARNERS[args.learner]
+    print(f"{cls.__name__}: fido {fido.__version__}, Python {sys.version.split()[0]}, "
+          f"NumPy {np.__version__}; "
           f"median of {args.repetitions} x {args.calls} calls, {'wall' if args.wall else 'CPU'} time")
     timer = time.perf_counter if args.wall else time.thread_time
     print("| shape | input | Python choose_action | C++ choose_action | overhead |")
@@ -85,10 +97,13 @@ def main(argv=None):
     worst = 0.0
     for shape in args.shapes.split(","):
         state_dims, action_dims = (int(n) for n in shape.split("x"))
-        learner, rng = warmed_learner(state_dims, action_dims)
+        learner, rng, last = warmed_learner(cls, state_dims, action_dims)
         lists = [[rng.random() for _ in range(state_dims)] for _ in range(POOL)]
+        if cls is fido.KernelQLearner:
+            lists = [last]  # the state reward() prepared the action for
         inputs = {"list": lists, "tuple": [tuple(s) for s in lists], "ndarray": [np.array(s) for s in lists]}
-        cxx = cxx_choose_us(args.cxx, state_dims, action_dims, args.wall) if args.cxx else None
+        cxx = (cxx_choose_us(args.cxx, benchmark, state_dims, action_dims, args.wall)
+               if args.cxx else None)
         for kind, states in inputs.items():
             python_us = 1e6 * time_per_call(learner.choose_action, states, args.calls, args.repetitions, timer)
             overhead = python_us - cxx if cxx is not None else None

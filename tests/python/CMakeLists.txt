@@ -37,3 +37,8 @@ fido_pytest(python_learning test_learning.py LABELS learning)
 add_test(NAME python_bench_smoke
          COMMAND ${FIDO_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/python/binding_overhead.py --quick)
 set_tests_properties(python_bench_smoke PROPERTIES ENVIRONMENT "${fido_pytest_env}" LABELS python)
+add_test(NAME python_bench_smoke_kernel
+         COMMAND ${FIDO_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/python/binding_overhead.py --quick
+                 --learner kernel)
+set_tests_properties(python_bench_smoke_kernel PROPERTIES ENVIRONMENT "${fido_pytest_env}"
+                     LABELS python)
