@@ -32,7 +32,8 @@
 //
 // The KernelQLearner (Args: state_dims, action_dims, memory_capacity) runs the same three, plus
 //   Kernel_ChoosePrepared  choose_action() for the state the last reward() was given, as a robot's
-//                loop calls it: reward() prepared that action, so this is the call's real cost.
+//                loop calls it (reward() prepared that action), so this is the call's real cost;
+//                the same as KernelQ_Choose below, over the kernel learner's shapes and memories.
 //                (Kernel_Choose draws a fresh state each call and so measures the full optimistic
 //                search, which the usual loop never pays inside choose_action().)
 // Its warm-up (300 rewards) fills the memory, so reward() runs at full memory throughout.
@@ -43,6 +44,13 @@
 //   {4, 2}, {4, 4}    action dimensions 1, 2, 4 with four state dimensions
 // The DiscreteQLearner baseline uses a 5-level grid over the same box (fido::action_grid), i.e.
 // 5^action_dims discrete actions.
+//
+// The kernel learner (fido::KernelQLearner, default config) has BM_KernelQ_Choose only, the C++
+// side of the Python bindings' per-call cost (bench/python/binding_overhead.py --learner kernel):
+// choose_action() for the state the last reward() was given, the robot loop's call, whose action
+// reward() prepared (a comparison and a copy). A choose_action() for any other state is a full
+// optimistic action search, whose cost depends on the points the learner keeps, so two learners
+// warmed up on different random states (C++ and Python) would differ by far more than a binding.
 //
 // Suggested run:
 //   fido_bench_micro --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
@@ -143,6 +151,8 @@ fido::KernelQLearner make_kernel_sized(Shape shape, std::size_t memory) {
   return fido::KernelQLearner(config);
 }
 
+fido::KernelQLearner make_kernel(Shape shape) { return make_kernel_sized(shape, fido::KernelQLearnerConfig{}.memory_capacity); }
+
 // One step of the task: choose for `state`, reward it, observe `next`. Returns the next state.
 std::span<const double> step(fido::Learner& learner, StatePool& pool, std::span<const double> state) {
   const std::vector<double> action = learner.choose_action(state);
@@ -180,6 +190,21 @@ void bench_choose(benchmark::State& st, MakeLearner make) {
   const std::uint64_t rewards_before = learner.stats().rewards;
   for (auto _ : st) {
     std::vector<double> action = learner.choose_action(pool.next());
+    benchmark::DoNotOptimize(action.data());
+    benchmark::ClobberMemory();
+  }
+  report_state(st, learner, rewards_before);
+}
+
+// choose_action() for the state the last reward() prepared the action for, again and again.
+template <typename MakeLearner>
+void bench_choose_prepared(benchmark::State& st, MakeLearner make) {
+  auto learner = make(shape_of(st));
+  StatePool pool(shape_of(st).state_dims, 42);
+  const std::span<const double> state = warm_up(learner, pool);
+  const std::uint64_t rewards_before = learner.stats().rewards;
+  for (auto _ : st) {
+    std::vector<double> action = learner.choose_action(state);
     benchmark::DoNotOptimize(action.data());
     benchmark::ClobberMemory();
   }
@@ -243,28 +268,12 @@ void bench_kernel(benchmark::State& st, Bench bench) {
   bench(st, [memory](Shape shape) { return make_kernel_sized(shape, memory); });
 }
 
-void bench_kernel_choose_prepared(benchmark::State& st) {
-  const auto memory = static_cast<std::size_t>(st.range(2));
-  fido::KernelQLearner learner = make_kernel_sized(shape_of(st), memory);
-  StatePool pool(shape_of(st).state_dims, 42);
-  std::span<const double> state = warm_up(learner, pool);
-  for (auto _ : st) {
-    st.PauseTiming();
-    const std::vector<double> action = learner.choose_action(state);
-    const std::span<const double> next = pool.next();
-    learner.reward(task_reward(state, action), next);
-    state = next;
-    st.ResumeTiming();
-    std::vector<double> prepared = learner.choose_action(state);
-    benchmark::DoNotOptimize(prepared.data());
-  }
-  report_state(st, learner, 0);
-}
-
 void BM_Kernel_Choose(benchmark::State& st) {
   bench_kernel(st, [](benchmark::State& s, auto make) { bench_choose(s, make); });
 }
-void BM_Kernel_ChoosePrepared(benchmark::State& st) { bench_kernel_choose_prepared(st); }
+void BM_Kernel_ChoosePrepared(benchmark::State& st) {
+  bench_kernel(st, [](benchmark::State& s, auto make) { bench_choose_prepared(s, make); });
+}
 void BM_Kernel_Reward(benchmark::State& st) {
   bench_kernel(st, [](benchmark::State& s, auto make) { bench_reward(s, make); });
 }
@@ -278,6 +287,7 @@ void BM_ControlSystem_Step(benchmark::State& st) { bench_step(st, make_control_s
 void BM_DiscreteQ_Choose(benchmark::State& st) { bench_choose(st, make_discrete); }
 void BM_DiscreteQ_Reward(benchmark::State& st) { bench_reward(st, make_discrete); }
 void BM_DiscreteQ_Step(benchmark::State& st) { bench_step(st, make_discrete); }
+void BM_KernelQ_Choose(benchmark::State& st) { bench_choose_prepared(st, make_kernel); }
 
 void shapes(benchmark::internal::Benchmark* b) {
   b->ArgNames({"state_dims", "action_dims"});
@@ -307,6 +317,7 @@ BENCHMARK(BM_ControlSystem_Step)->Apply(shapes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DiscreteQ_Choose)->Apply(shapes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DiscreteQ_Reward)->Apply(shapes)->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DiscreteQ_Step)->Apply(shapes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_KernelQ_Choose)->Apply(shapes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Kernel_Choose)->Apply(kernel_shapes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Kernel_ChoosePrepared)->Apply(kernel_shapes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Kernel_Reward)->Apply(kernel_shapes)->UseManualTime()->Unit(benchmark::kMicrosecond);
