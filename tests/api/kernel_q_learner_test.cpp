@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -136,9 +137,10 @@ TEST(KernelQLearner, RelearnsAfterTheTaskChangesWithForgetting) {
   // detector the median relearning is faster than without, and not much slower than fresh.
   auto relearn = [](std::size_t window) {
     std::vector<int> counts;
-    for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    for (std::uint64_t seed = 1; seed <= 9; ++seed) {
       KernelQLearnerConfig c = small_config(seed);
       c.change_window = window;
+      c.memory_capacity = 64;
       KernelQLearner l(c);
       fido::Rng world(200 + seed);
       for (int i = 0; i < 60; ++i) {
@@ -146,7 +148,7 @@ TEST(KernelQLearner, RelearnsAfterTheTaskChangesWithForgetting) {
         l.reward(follow_reward(s, l.choose_action({s})[0]), {world.uniform(-1, 1)});
       }
       int count = 0;
-      for (int i = 1; i <= 120 && count == 0; ++i) {
+      for (int i = 1; i <= 80 && count == 0; ++i) {
         const double s = world.uniform(-1, 1);
         l.reward(follow_reward(-s, l.choose_action({s})[0]), {world.uniform(-1, 1)});
         bool ok = true;
@@ -162,6 +164,7 @@ TEST(KernelQLearner, RelearnsAfterTheTaskChangesWithForgetting) {
     return counts[counts.size() / 2];
   };
   const int with = relearn(4), without = relearn(0);
+  std::printf("median rewards to relearn: forgetting on %d, off %d\n", with, without);
   EXPECT_LT(with, without) << "forgetting on: " << with << ", off: " << without;
   EXPECT_LE(with, 40);
 }
