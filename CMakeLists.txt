@@ -211,6 +211,7 @@ if(FIDO_BUILD_TOOLS)
     add_library(fido_serve
       src/serve/api_request.cpp
       src/serve/http_server.cpp
+      src/serve/learner_kind.cpp
       src/serve/model_saver.cpp
       src/serve/sim_robot.cpp
       src/serve/status_json.cpp

@@ -34,6 +34,7 @@ json status_to_json(const SessionStatus& s) {
   return json{
       {"mode", std::string(to_string(s.mode))},
       {"rewards", s.rewards},
+      {"learner", std::string(to_string(s.learner))},
       {"uncertainty", s.uncertainty},
       {"temperature", s.temperature},
       {"actions", s.actions},

@@ -10,9 +10,9 @@
 #include <thread>
 #include <utility>
 
-#include "fido/control_system.h"
 #include "fido/errors.h"
 #include "fido/serve/sim_robot.h"
+#include "learner_kind.h"
 #include "model_saver.h"
 #include "status_json.h"
 
@@ -50,44 +50,21 @@ namespace {
 // How long a caller waits for the learner thread to take a command.
 constexpr std::chrono::seconds kCommandTimeout{10};
 
-void check_matches(const ControlSystem& learner, const RobotSpec& robot, const std::string& file) {
-  const ControlSystemConfig& c = learner.config();
-  if (c.state_dims != robot.sensor_dims || c.action_min != robot.action_min ||
-      c.action_max != robot.action_max) {
-    throw std::invalid_argument(file + ": the model is for " + std::to_string(c.state_dims) +
-                                " sensors and " + std::to_string(c.action_dims()) +
-                                " actions in another box; this robot has " +
-                                std::to_string(robot.sensor_dims) + " sensors and " +
-                                std::to_string(robot.action_min.size()) + " actions");
-  }
-}
-
-ControlSystem new_learner(const RobotSpec& robot, std::uint64_t seed) {
-  ControlSystemConfig config;
-  config.state_dims = robot.sensor_dims;
-  config.action_min = robot.action_min;
-  config.action_max = robot.action_max;
-  config.seed = seed;
-  return ControlSystem(std::move(config));
-}
-
 }  // namespace
 
 struct TrainingSession::State {
   State(std::unique_ptr<Robot> r, SessionConfig c)
       : config(std::move(c)), robot(std::move(r)), learner(open_learner()) {}
 
-  ControlSystem open_learner() {
+  std::unique_ptr<Learner> open_learner() {
     const RobotSpec& spec = robot->spec();
     if (config.autoreward && !spec.has_taskmaster) {
       throw std::invalid_argument("autoreward needs a robot with a taskmaster (the simulator)");
     }
     if (config.model && std::filesystem::exists(*config.model)) {
-      ControlSystem loaded = ControlSystem::load(*config.model);
-      check_matches(loaded, spec, config.model->string());
-      return loaded;
+      return open_model(*config.model, spec);
     }
-    return new_learner(spec, config.seed);
+    return make_learner(config.learner, spec, config.seed);
   }
 
   // --- Learner thread -------------------------------------------------------------------------
@@ -126,7 +103,7 @@ struct TrainingSession::State {
         case Mode::paused: return;
         case Mode::run: {
           state = robot->sense();
-          action = std::as_const(learner).best_action(state);
+          action = std::as_const(*learner).best_action(state);
           robot->act(action);
           ++actions;
           world_changed = true;
@@ -141,7 +118,7 @@ struct TrainingSession::State {
             apply_reward(*robot->taskmaster_reward());
           }
           state = robot->sense();
-          action = learner.choose_action(state);
+          action = learner->choose_action(state);
           robot->act(action);
           rewarded_state = state;
           rewarded_action = action;
@@ -181,10 +158,10 @@ struct TrainingSession::State {
   // The reward applies to the last action taken before it arrived; a second reward before the
   // next action applies to the same one again.
   void apply_reward(double r) {
-    learner.learn(rewarded_state, rewarded_action, r, robot->sense());
+    learn(*learner, rewarded_state, rewarded_action, r, robot->sense());
     actions_since_reward = 0;
     last_reward = r;
-    if (config.autosave_every != 0 && learner.stats().rewards % config.autosave_every == 0) {
+    if (config.autosave_every != 0 && learner->stats().rewards % config.autosave_every == 0) {
       save_async();
     }
   }
@@ -192,7 +169,7 @@ struct TrainingSession::State {
   // --- Saving ---------------------------------------------------------------------------------
   std::optional<std::uint64_t> save_async() {
     if (!saver) return std::nullopt;
-    return saver->submit(learner.to_bytes(), learner.stats().rewards);
+    return saver->submit(to_bytes(*learner), learner->stats().rewards);
   }
 
   // --- Commands (run on the learner thread) ---------------------------------------------------
@@ -234,9 +211,7 @@ struct TrainingSession::State {
       throw CommandRefused(config.model->string() + " does not exist yet");
     }
     try {
-      ControlSystem loaded = ControlSystem::load(*config.model);
-      check_matches(loaded, robot->spec(), config.model->string());
-      learner = std::move(loaded);
+      learner = open_model(*config.model, robot->spec());
     } catch (const std::exception& e) {
       throw CommandRefused(e.what());
     }
@@ -245,7 +220,7 @@ struct TrainingSession::State {
   }
 
   void do_reset() {
-    learner.reset();
+    learner->reset();
     robot->restart();
     forget_rewarded_action();
     actions_since_reward = 0;
@@ -273,9 +248,10 @@ struct TrainingSession::State {
   void publish() {
     SessionStatus s;
     s.mode = mode;
-    const LearnerStats stats = learner.stats();
+    const LearnerStats stats = learner->stats();
     s.rewards = stats.rewards;
-    s.uncertainty = stats.uncertainty;
+    s.learner = trainable_kind(*learner, "the session's learner");
+    s.uncertainty = uncertainty(*learner);
     s.temperature = stats.temperature;
     s.actions = actions;
     s.actions_per_reward = config.actions_per_reward;
@@ -354,7 +330,7 @@ struct TrainingSession::State {
 
   SessionConfig config;
   std::unique_ptr<Robot> robot;
-  ControlSystem learner;
+  std::unique_ptr<Learner> learner;  // a kind that trainable_kind() accepts
   std::unique_ptr<ModelSaver> saver;
 
   // Learner-thread state.
@@ -398,7 +374,7 @@ TrainingSession::TrainingSession(std::unique_ptr<Robot> robot, SessionConfig con
   State& s = *state_;
   if (s.config.model) {
     s.saver = std::make_unique<ModelSaver>(*s.config.model);
-    if (std::filesystem::exists(*s.config.model)) s.saved_rewards = s.learner.stats().rewards;
+    if (std::filesystem::exists(*s.config.model)) s.saved_rewards = s.learner->stats().rewards;
   }
   s.mode = s.config.initial_mode;
   if (s.mode == Mode::paused) s.robot->stop();

@@ -14,6 +14,8 @@
 #include <nlohmann/json.hpp>
 
 #include "fido/control_system.h"
+#include "fido/kernel_q_learner.h"
+#include "fido/model_file.h"
 #include "fido/rng.h"
 #include "fido/serve/sim_robot.h"
 #include "fido/serve/training_session.h"
@@ -131,7 +133,7 @@ TEST_F(HttpApi, TheTokenWorksInTheQueryAndAsTheCookieThePageSets) {
 
 TEST_F(HttpApi, StatusHasTheDocumentedFields) {
   const json s = status();
-  for (const char* field : {"mode", "rewards", "uncertainty", "temperature", "actions",
+  for (const char* field : {"mode", "rewards", "learner", "uncertainty", "temperature", "actions",
                             "actions_per_reward", "waiting_for_reward", "autoreward", "last_reward",
                             "robot", "task", "state", "action", "fault", "model", "saved_rewards",
                             "rate_hz"}) {
@@ -139,6 +141,53 @@ TEST_F(HttpApi, StatusHasTheDocumentedFields) {
   }
   EXPECT_EQ(s["task"], "drive");
   EXPECT_EQ(s["robot"], "sim");
+}
+
+// The default learner is the kernel learner; its uncertainty is a share of the prior sd.
+TEST_F(HttpApi, StatusNamesTheLearnerAndItsUncertainty) {
+  json s = status();
+  EXPECT_EQ(s["learner"], "kernel");
+  ASSERT_TRUE(s["uncertainty"].is_number());
+  for (int i = 0; i < 5; ++i) {
+    auto r = post("/api/reward", R"({"reward": 0.5})");
+    ASSERT_EQ(r->status, 200) << r->body;
+    s = json::parse(r->body);
+    EXPECT_EQ(s["learner"], "kernel");
+    EXPECT_GE(s["uncertainty"].get<double>(), 0.0);
+    EXPECT_LE(s["uncertainty"].get<double>(), 1.0);
+  }
+}
+
+// POST /api/load takes a model of the other kind, with its reward count, and trains it on.
+TEST_F(HttpApi, LoadTakesAFidoModelAndItsRewards) {
+  const SimRobot robot("drive", 2);
+  const RobotSpec& spec = robot.spec();
+  ControlSystemConfig c;
+  c.state_dims = spec.sensor_dims;
+  c.action_min = spec.action_min;
+  c.action_max = spec.action_max;
+  ControlSystem fido(c);
+  const std::vector<double> state(spec.sensor_dims, 0.1);
+  for (int i = 0; i < 3; ++i) {
+    fido.choose_action(state);
+    fido.reward(0.5, state);
+  }
+  fido.save(*dir_ / "robot.fido");
+  auto r = post("/api/load", "");
+  ASSERT_EQ(r->status, 200) << r->body;
+  EXPECT_EQ(json::parse(r->body)["learner"], "fido");
+  EXPECT_EQ(json::parse(r->body)["rewards"], 3);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  do {  // the first action after a load
+    r = post("/api/reward", R"({"reward": 1})");
+    ASSERT_TRUE(r);
+  } while (r->status == 409 && std::chrono::steady_clock::now() < deadline);
+  ASSERT_EQ(r->status, 200) << r->body;
+  EXPECT_EQ(json::parse(r->body)["rewards"], 4);
+  EXPECT_EQ(post("/api/save", "")->status, 200);
+  const std::unique_ptr<Learner> saved = load_learner(*dir_ / "robot.fido");
+  EXPECT_NE(dynamic_cast<const ControlSystem*>(saved.get()), nullptr);
+  EXPECT_EQ(saved->stats().rewards, 4u);
 }
 
 TEST_F(HttpApi, RewardsAreCounted) {
@@ -198,7 +247,7 @@ TEST_F(HttpApi, SaveLoadAndReset) {
   auto r = post("/api/save", "{}");
   ASSERT_EQ(r->status, 200) << r->body;
   EXPECT_EQ(json::parse(r->body)["saved_rewards"], 2);
-  EXPECT_EQ(ControlSystem::load(*dir_ / "robot.fido").stats().rewards, 2u);
+  EXPECT_EQ(load_learner(*dir_ / "robot.fido")->stats().rewards, 2u);
   post("/api/reward", R"({"reward": -1})");
   r = post("/api/load", "");
   ASSERT_EQ(r->status, 200) << r->body;
@@ -311,6 +360,27 @@ TEST(HttpServerConfig, ShortTokensAndBusyPortsAreRefused) {
   HttpServer first(session, c);
   c.port = first.port();
   EXPECT_THROW(HttpServer(session, c), std::runtime_error);
+}
+
+TEST(HttpApiLearner, StatusNamesTheFidoLearner) {
+  SessionConfig c;
+  c.learner = LearnerKind::fido;
+  c.rate_hz = 200;
+  TrainingSession session(std::make_unique<SimRobot>("drive", 1), c);
+  ServerConfig s;
+  s.port = 0;
+  s.token = kToken;
+  HttpServer server(session, s);
+  server.start();
+  httplib::Client client("127.0.0.1", server.port());
+  client.set_bearer_token_auth(kToken.c_str());
+  auto r = client.Get("/api/status");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200);
+  const json status = json::parse(r->body);
+  EXPECT_EQ(status["learner"], "fido");
+  ASSERT_TRUE(status["uncertainty"].is_number());
+  EXPECT_GE(status["uncertainty"].get<double>(), 0.0);
 }
 
 TEST(HttpServerTokens, RandomTokensAreLongAndDiffer) {

@@ -8,13 +8,17 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <functional>
 #include <memory>
 #include <thread>
 #include <vector>
 
 #include "fido/control_system.h"
+#include "fido/discrete_q_learner.h"
 #include "fido/errors.h"
+#include "fido/kernel_q_learner.h"
+#include "fido/model_file.h"
 #include "fido/serve/sim_robot.h"
 #include "serve/scripted_robot.h"
 #include "support/temp_dir.h"
@@ -224,11 +228,11 @@ TEST(TrainingSessionModel, AutosavesEveryNRewardsAndResumesAfterARestart) {
     wait_for_an_action(session);
     for (int i = 0; i < 4; ++i) session.reward(0.5);
     ASSERT_TRUE(eventually([&] { return fs::exists(model); }));
-    EXPECT_EQ(ControlSystem::load(model).stats().rewards, 4u);
+    EXPECT_EQ(load_learner(model)->stats().rewards, 4u);
     EXPECT_EQ(session.save().saved_rewards, std::optional<std::uint64_t>(4));
     for (int i = 0; i < 3; ++i) session.reward(-0.5);
   }  // shutdown saves: 7 rewards
-  EXPECT_EQ(ControlSystem::load(model).stats().rewards, 7u);
+  EXPECT_EQ(load_learner(model)->stats().rewards, 7u);
   TrainingSession resumed(std::make_unique<ScriptedRobot>(log), c);
   EXPECT_EQ(resumed.status().rewards, 7u);
   EXPECT_EQ(resumed.status().saved_rewards, std::optional<std::uint64_t>(7));
@@ -245,7 +249,7 @@ TEST(TrainingSessionModel, ModeChangesSave) {
   session.reward(0.5);
   session.set_mode(Mode::run);
   ASSERT_TRUE(eventually([&] { return fs::exists(model); }));
-  ASSERT_TRUE(eventually([&] { return ControlSystem::load(model).stats().rewards == 2u; }));
+  ASSERT_TRUE(eventually([&] { return load_learner(model)->stats().rewards == 2u; }));
 }
 
 TEST(TrainingSessionModel, SaveAndLoadNeedAModelFile) {
@@ -324,6 +328,199 @@ TEST(TrainingSession, CommandsAfterShutdownThrow) {
   EXPECT_TRUE(session.is_shut_down());
   EXPECT_THROW(session.reward(0.5), std::runtime_error);
   EXPECT_THROW(session.set_mode(Mode::run), std::runtime_error);
+}
+
+// --- The learner's kind ----------------------------------------------------------------------
+
+// The saved model's kind: "kernel", "fido" or "discrete".
+std::string kind_in(const fs::path& model) {
+  const std::unique_ptr<Learner> learner = load_learner(model);
+  if (dynamic_cast<const KernelQLearner*>(learner.get())) return "kernel";
+  if (dynamic_cast<const ControlSystem*>(learner.get())) return "fido";
+  return "discrete";
+}
+
+std::vector<char> bytes_of(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(TrainingSessionLearner, TheDefaultIsTheKernelLearner) {
+  EXPECT_EQ(SessionConfig{}.learner, LearnerKind::kernel);
+  TempDir dir;
+  RobotLog log;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), saving_to(dir / "robot.fido"));
+  EXPECT_EQ(session.status().learner, LearnerKind::kernel);
+  wait_for_an_action(session);
+  session.reward(0.5);
+  session.save();
+  EXPECT_EQ(kind_in(dir / "robot.fido"), "kernel");
+}
+
+TEST(TrainingSessionLearner, FidoRunsTheControlSystem) {
+  TempDir dir;
+  RobotLog log;
+  SessionConfig c = saving_to(dir / "robot.fido");
+  c.learner = LearnerKind::fido;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), c);
+  EXPECT_EQ(session.status().learner, LearnerKind::fido);
+  wait_for_an_action(session);
+  session.reward(0.5);
+  session.reward(-0.5);  // the same action again: ControlSystem::learn
+  EXPECT_EQ(session.save().rewards, 2u);
+  EXPECT_EQ(kind_in(dir / "robot.fido"), "fido");
+}
+
+TEST(TrainingSessionLearner, TheKindsParseAndPrint) {
+  for (LearnerKind kind : {LearnerKind::kernel, LearnerKind::fido}) {
+    EXPECT_EQ(parse_learner_kind(to_string(kind)), kind);
+  }
+  EXPECT_EQ(to_string(LearnerKind::kernel), "kernel");
+  EXPECT_FALSE(parse_learner_kind("discrete").has_value());
+  EXPECT_FALSE(parse_learner_kind("Kernel").has_value());
+}
+
+// A model of either kind resumes as that kind, whatever config.learner says, with its rewards;
+// saving writes the same kind back.
+TEST(TrainingSessionLearner, AModelOfEitherKindResumesAsItsOwnKind) {
+  for (LearnerKind kind : {LearnerKind::kernel, LearnerKind::fido}) {
+    const LearnerKind other = kind == LearnerKind::kernel ? LearnerKind::fido : LearnerKind::kernel;
+    TempDir dir;
+    const fs::path model = dir / "robot.fido";
+    RobotLog log;
+    SessionConfig c = saving_to(model, 0);
+    c.learner = kind;
+    {
+      TrainingSession session(std::make_unique<ScriptedRobot>(log), c);
+      wait_for_an_action(session);
+      for (int i = 0; i < 3; ++i) session.reward(i % 2 ? -0.5 : 0.5);
+    }
+    ASSERT_EQ(kind_in(model), std::string(to_string(kind)));
+    c.learner = other;
+    TrainingSession resumed(std::make_unique<ScriptedRobot>(log), c);
+    EXPECT_EQ(resumed.status().learner, kind) << to_string(kind);
+    EXPECT_EQ(resumed.status().rewards, 3u);
+    wait_for_an_action(resumed);
+    EXPECT_EQ(resumed.reward(1.0).rewards, 4u);
+    EXPECT_EQ(resumed.save().saved_rewards, std::optional<std::uint64_t>(4));
+    EXPECT_EQ(kind_in(model), std::string(to_string(kind)));
+    EXPECT_EQ(load_learner(model)->stats().rewards, 4u);
+  }
+}
+
+// The check names both shapes, and nothing is written over the file.
+TEST(TrainingSessionLearner, AModelForAnotherRobotIsRefusedWhateverItsKind) {
+  for (LearnerKind kind : {LearnerKind::kernel, LearnerKind::fido}) {
+    TempDir dir;
+    const fs::path model = dir / "robot.fido";
+    if (kind == LearnerKind::kernel) {
+      KernelQLearnerConfig other;
+      other.state_dims = 3;  // the scripted robot has 2 sensors and 1 action in [-1, 1]
+      other.action_min = {0.0, 0.0};
+      other.action_max = {1.0, 1.0};
+      KernelQLearner(other).save(model);
+    } else {
+      ControlSystemConfig other;
+      other.state_dims = 3;
+      other.action_min = {0.0, 0.0};
+      other.action_max = {1.0, 1.0};
+      ControlSystem(other).save(model);
+    }
+    const std::vector<char> before = bytes_of(model);
+    const auto written = fs::last_write_time(model);
+    RobotLog log;
+    try {
+      TrainingSession session(std::make_unique<ScriptedRobot>(log), saving_to(model));
+      ADD_FAILURE() << "a " << to_string(kind) << " model for another robot was accepted";
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("robot.fido"), std::string::npos) << what;
+      EXPECT_NE(what.find("3 sensors and 2 actions in [0, 1] x [0, 1]"), std::string::npos) << what;
+      EXPECT_NE(what.find("2 sensors and 1 action in [-1, 1]"), std::string::npos) << what;
+      EXPECT_NE(what.find(std::string(to_string(kind))), std::string::npos) << what;
+    }
+    EXPECT_EQ(bytes_of(model), before) << to_string(kind);
+    EXPECT_EQ(fs::last_write_time(model), written) << to_string(kind);
+    EXPECT_EQ(log.acts, 0u);
+  }
+}
+
+TEST(TrainingSessionLearner, LoadRefusesAModelForAnotherRobotAndKeepsTheRunningOne) {
+  TempDir dir;
+  const fs::path model = dir / "robot.fido";
+  RobotLog log;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), saving_to(model, 0));
+  wait_for_an_action(session);
+  session.reward(0.5);
+  session.save();
+  KernelQLearnerConfig other;
+  other.state_dims = 5;
+  other.action_min = {-1.0};
+  other.action_max = {1.0};
+  KernelQLearner(other).save(model);
+  try {
+    session.load();
+    ADD_FAILURE() << "loaded a model for another robot";
+  } catch (const CommandRefused& e) {
+    EXPECT_NE(std::string(e.what()).find("5 sensors"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(session.status().rewards, 1u);
+  EXPECT_EQ(session.reward(0.5).rewards, 2u);
+}
+
+// Load takes whatever kind the file holds now.
+TEST(TrainingSessionLearner, LoadSwitchesToTheKindInTheFile) {
+  TempDir dir;
+  const fs::path model = dir / "robot.fido";
+  RobotLog log;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), saving_to(model, 0));
+  ASSERT_EQ(session.status().learner, LearnerKind::kernel);
+  ControlSystemConfig fido;
+  fido.state_dims = 2;
+  fido.action_min = {-1.0};
+  fido.action_max = {1.0};
+  ControlSystem(fido).save(model);
+  const SessionStatus loaded = session.load();
+  EXPECT_EQ(loaded.learner, LearnerKind::fido);
+  EXPECT_FALSE(loaded.waiting_for_reward);
+  // A reward applies to an action taken after the load.
+  ASSERT_TRUE(eventually([&] { return session.status().waiting_for_reward; }));
+  EXPECT_EQ(session.reward(0.5).rewards, 1u);
+}
+
+TEST(TrainingSessionLearner, ADiscreteModelIsRefusedByName) {
+  TempDir dir;
+  const fs::path model = dir / "robot.fido";
+  DiscreteQLearnerConfig discrete;
+  discrete.state_dims = 2;
+  discrete.actions = {{-1.0}, {0.0}, {1.0}};
+  DiscreteQLearner(discrete).save(model);
+  const std::vector<char> before = bytes_of(model);
+  RobotLog log;
+  try {
+    TrainingSession session(std::make_unique<ScriptedRobot>(log), saving_to(model));
+    ADD_FAILURE() << "a discrete model was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("discrete"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(bytes_of(model), before);
+}
+
+// The kernel learner's uncertainty is a share of its prior sd: 1 before it has chosen, in [0, 1]
+// while it trains; the status carries it.
+TEST(TrainingSessionLearner, TheKernelLearnersUncertaintyIsAShareInZeroOne) {
+  RobotLog log;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), fast());
+  wait_for_an_action(session);
+  for (int i = 0; i < 10; ++i) {
+    const SessionStatus s = session.reward(i % 2 ? 1.0 : -1.0);
+    EXPECT_GE(s.uncertainty, 0.0);
+    EXPECT_LE(s.uncertainty, 1.0);
+  }
+  ASSERT_TRUE(eventually([&] { return session.status().waiting_for_reward; }));
+  const SessionStatus s = session.status();
+  EXPECT_GE(s.uncertainty, 0.0);
+  EXPECT_LT(s.uncertainty, 1.0);  // it has seen this state ten times
 }
 
 // --- The simulated robot ---------------------------------------------------------------------

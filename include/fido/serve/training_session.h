@@ -28,6 +28,13 @@ std::string_view to_string(Mode mode);
 // "train", "run", "paused"; nullopt for anything else.
 std::optional<Mode> parse_mode(std::string_view text);
 
+// The learners a session trains. kernel: fido::KernelQLearner, the default, since it needs far
+// fewer rewards than the paper's design on the benchmark; fido: fido::ControlSystem, the paper's.
+enum class LearnerKind { kernel, fido };
+std::string_view to_string(LearnerKind kind);
+// "kernel", "fido"; nullopt for anything else.
+std::optional<LearnerKind> parse_learner_kind(std::string_view text);
+
 struct SessionConfig {
   double rate_hz = 10.0;               // control steps per second, in (0, 1000]
   std::size_t actions_per_reward = 1;  // train mode waits for a reward after this many, [1, 1000]
@@ -36,6 +43,9 @@ struct SessionConfig {
   std::size_t autosave_every = 25;     // rewards between automatic saves; 0 = only on events
   Mode initial_mode = Mode::train;
   std::uint64_t seed = 0;              // a new learner's seed
+  // A new learner's kind. A model file that exists is loaded as the kind that wrote it, whatever
+  // this says; status().learner tells which kind runs.
+  LearnerKind learner = LearnerKind::kernel;
 
   // Throws std::invalid_argument naming the first bad field.
   void validate() const;
@@ -45,8 +55,11 @@ struct SessionConfig {
 struct SessionStatus {
   Mode mode = Mode::paused;
   std::uint64_t rewards = 0;  // applied to the model so far (kept in the model file)
+  LearnerKind learner = LearnerKind::kernel;  // the kind running now
+  // kernel: the posterior sd of Q at the last action as a share of the prior sd, in [0, 1];
+  // fido: paper §3.2, the mean squared change of the wires at the last reward.
   double uncertainty = 0.0;
-  double temperature = 0.0;
+  double temperature = 0.0;  // kernel: the exploration weight of sigma; fido: Eq. 7's temperature
   std::uint64_t actions = 0;  // since the session started
   std::size_t actions_per_reward = 1;
   bool waiting_for_reward = false;
@@ -71,9 +84,11 @@ class CommandRefused : public std::runtime_error {
 
 class TrainingSession {
  public:
-  // Takes the robot; loads config.model when it exists, else starts a new ControlSystem for the
-  // robot's spec. Throws ModelError for a bad model file, std::invalid_argument for a bad config
-  // or a model whose dimensions do not match the robot. The learner thread starts at once.
+  // Takes the robot; loads config.model when it exists (a model of either kind, as the kind that
+  // wrote it), else starts a new learner of config.learner for the robot's spec. Throws ModelError
+  // for a bad model file, std::invalid_argument for a bad config, a model whose dimensions do not
+  // match the robot (naming both; the file is left as it is) or a model of a kind it cannot
+  // train (DiscreteQLearner). The learner thread starts at once.
   TrainingSession(std::unique_ptr<Robot> robot, SessionConfig config);
   // shutdown().
   ~TrainingSession();
@@ -87,7 +102,8 @@ class TrainingSession {
   SessionStatus reward(double reward);       // train mode, after a first action; r in [-1, 1]
   SessionStatus set_mode(Mode mode);         // saves the model when config.model is set
   SessionStatus save();                      // refused without config.model; waits for the file
-  SessionStatus load();                      // refused without config.model or a good file
+  // Refused without config.model or a good file that fits the robot; the file's kind runs after.
+  SessionStatus load();
   SessionStatus reset();                     // forgets everything learned, restarts the robot
   // Moves a world object of the simulated robot; refused for other robots or unknown objects.
   SessionStatus move_object(std::string_view object, sim::Vec2 position);
