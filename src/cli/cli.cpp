@@ -287,6 +287,12 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
   serve_app->add_option("--model", serve.model,
                         "Model file: loaded at start if it exists, saved on changes and at exit")
       ->type_name("FILE");
+  serve_app->add_option("--learner", serve.learner,
+                        "Learner of a new model: kernel (default; needs far fewer rewards on the "
+                        "benchmark) or fido (the paper's). A --model file runs as the kind that "
+                        "wrote it")
+      ->check(CLI::IsMember({"kernel", "fido"}))
+      ->type_name("KIND");
   serve_app->add_option("--autosave", serve.autosave, "Save every N rewards (0: only on events)")
       ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{1000000}))
       ->type_name("N")

@@ -7,6 +7,7 @@
 #include <signal.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <ostream>
 #include <stdexcept>
@@ -61,6 +62,11 @@ serve::SessionConfig session_config(const ServeOptions& o) {
   if (!mode) throw UsageError("--mode must be train, run or paused");
   c.initial_mode = *mode;
   c.seed = o.seed;
+  if (!o.learner.empty()) {
+    const auto kind = serve::parse_learner_kind(o.learner);
+    if (!kind) throw UsageError("--learner must be kernel or fido");
+    c.learner = *kind;
+  }
   return c;
 }
 
@@ -105,6 +111,7 @@ int run_serve(const ServeOptions& options, const Environment& env) {
   // than kill the program that is driving the robot.
   signal(SIGXFSZ, SIG_IGN);
 
+  const bool resumed = config.model && std::filesystem::exists(*config.model);
   serve::TrainingSession session(std::move(robot), config);
   serve::HttpServer server(session, server_config);
   server.start();
@@ -113,7 +120,13 @@ int run_serve(const ServeOptions& options, const Environment& env) {
                           "/?token=" + server_config.token;
   env.out << "fido serve: " << url << '\n';
   const serve::SessionStatus status = session.status();
-  env.out << "fido serve: robot sim, task " << options.task << ", mode "
+  // A model file runs as the kind that wrote it: say so when --learner asked for another.
+  std::string learner = "learner " + std::string(serve::to_string(status.learner));
+  if (resumed && !options.learner.empty() && status.learner != config.learner) {
+    learner += " (the kind " + config.model->string() + " holds; --learner " + options.learner +
+               " is for new models)";
+  }
+  env.out << "fido serve: robot sim, task " << options.task << ", " << learner << ", mode "
           << serve::to_string(status.mode) << ", " << status.rewards << " rewards so far"
           << (config.model ? ", model " + config.model->string() : std::string(", no --model"))
           << '\n';

@@ -15,6 +15,7 @@ struct ServeOptions {
   int port = 8080;
   std::string token;  // empty: FIDO_TOKEN, else random
   std::string model;  // empty: none
+  std::string learner;  // kernel or fido; empty: not given (kernel, or a --model file's kind)
   std::uint64_t autosave = 25;
   double rate = 10.0;
   std::uint64_t actions_per_reward = 1;

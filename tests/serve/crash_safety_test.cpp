@@ -20,6 +20,8 @@
 #include <nlohmann/json.hpp>
 
 #include "fido/control_system.h"
+#include "fido/kernel_q_learner.h"
+#include "fido/model_file.h"
 #include "fido/rng.h"
 #include "serve/server_process.h"
 #include "support/temp_dir.h"
@@ -117,7 +119,7 @@ TEST_F(CrashSafety, SigkillWhileSavingEveryRewardNeverBreaksTheModel) {
     left_by_a_kill += leftovers().empty() ? 0 : 1;
     if (!fs::exists(model())) continue;  // killed before its first save finished
     try {
-      const std::uint64_t rewards = ControlSystem::load(model()).stats().rewards;
+      const std::uint64_t rewards = load_learner(model())->stats().rewards;
       EXPECT_GE(rewards, saved_rewards) << "kill " << kill << ": an older model replaced a newer one";
       saved_rewards = rewards;
       ++models_loaded;

@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "fido/control_system.h"
+#include "fido/kernel_q_learner.h"
+#include "fido/model_file.h"
 #include "serve/server_process.h"
 #include "support/temp_dir.h"
 
@@ -83,7 +85,7 @@ TEST_F(ServeProgram, SigtermSavesAndARestartResumes) {
     ASSERT_EQ(p.wait_for_exit(std::chrono::seconds(10)), 0) << p.err();
     EXPECT_NE(p.out().find("saved"), std::string::npos) << p.out();
   }
-  EXPECT_EQ(ControlSystem::load(model()).stats().rewards, 7u);
+  EXPECT_EQ(load_learner(model())->stats().rewards, 7u);
   ServerProcess again(kBinary, args(), dir_);
   ASSERT_TRUE(again.wait_until_listening()) << again.out() << again.err();
   EXPECT_NE(again.out().find("7 rewards so far"), std::string::npos) << again.out();
@@ -92,7 +94,7 @@ TEST_F(ServeProgram, SigtermSavesAndARestartResumes) {
   reward(again, 2);
   again.signal(SIGINT);
   ASSERT_EQ(again.wait_for_exit(std::chrono::seconds(10)), 0) << again.err();
-  EXPECT_EQ(ControlSystem::load(model()).stats().rewards, 9u);
+  EXPECT_EQ(load_learner(model())->stats().rewards, 9u);
 }
 
 TEST_F(ServeProgram, AutosavesWhileRunning) {
@@ -104,7 +106,81 @@ TEST_F(ServeProgram, AutosavesWhileRunning) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   ASSERT_TRUE(fs::exists(model()));
-  EXPECT_EQ(ControlSystem::load(model()).stats().rewards, 3u);
+  EXPECT_EQ(load_learner(model())->stats().rewards, 3u);
+}
+
+// The start-up line's learner: kernel by default, fido with --learner fido; a --model file runs as
+// its own kind, which the line names, and saving writes that kind back.
+TEST_F(ServeProgram, TheLearnerIsKernelByDefaultAndTheLineNamesIt) {
+  ServerProcess p(kBinary, args(), dir_);
+  ASSERT_TRUE(p.wait_until_listening()) << p.out() << p.err();
+  EXPECT_NE(p.out().find(", learner kernel, "), std::string::npos) << p.out();
+  EXPECT_EQ(json::parse(client(p).Get("/api/status")->body)["learner"], "kernel");
+  reward(p, 2);
+  p.signal(SIGTERM);
+  ASSERT_EQ(p.wait_for_exit(std::chrono::seconds(10)), 0) << p.err();
+  EXPECT_NE(dynamic_cast<const KernelQLearner*>(load_learner(model()).get()), nullptr);
+}
+
+TEST_F(ServeProgram, AModelOfEitherKindContinuesAsItsKind) {
+  for (const std::string kind : {"fido", "kernel"}) {
+    const std::string other = kind == "fido" ? "kernel" : "fido";
+    fs::remove(model());
+    {
+      ServerProcess p(kBinary, args({"--learner", kind}), dir_);
+      ASSERT_TRUE(p.wait_until_listening()) << p.out() << p.err();
+      EXPECT_NE(p.out().find(", learner " + kind + ", "), std::string::npos) << p.out();
+      reward(p, 3);
+      p.signal(SIGTERM);
+      ASSERT_EQ(p.wait_for_exit(std::chrono::seconds(10)), 0) << p.err();
+    }
+    // No --learner: the file's kind. --learner of the other kind: still the file's, and said so.
+    for (const std::vector<std::string>& extra :
+         std::vector<std::vector<std::string>>{{}, {"--learner", other}}) {
+      ServerProcess p(kBinary, args(extra), dir_);
+      ASSERT_TRUE(p.wait_until_listening()) << p.out() << p.err();
+      const std::string out = p.out();
+      EXPECT_NE(out.find(", learner " + kind), std::string::npos) << out;
+      EXPECT_NE(out.find("3 rewards so far"), std::string::npos) << out;
+      if (!extra.empty()) {
+        EXPECT_NE(out.find("--learner " + other + " is for new models"), std::string::npos) << out;
+      }
+      const json status = json::parse(client(p).Get("/api/status")->body);
+      EXPECT_EQ(status["learner"], kind);
+      EXPECT_EQ(status["rewards"], 3);
+      p.signal(SIGTERM);
+      ASSERT_EQ(p.wait_for_exit(std::chrono::seconds(10)), 0) << p.err();
+    }
+    ServerProcess p(kBinary, args(), dir_);
+    ASSERT_TRUE(p.wait_until_listening()) << p.out() << p.err();
+    reward(p, 1);
+    p.signal(SIGTERM);
+    ASSERT_EQ(p.wait_for_exit(std::chrono::seconds(10)), 0) << p.err();
+    const std::unique_ptr<Learner> saved = load_learner(model());
+    EXPECT_EQ(saved->stats().rewards, 4u) << kind;
+    const bool is_kernel = dynamic_cast<const KernelQLearner*>(saved.get()) != nullptr;
+    EXPECT_EQ(is_kernel, kind == "kernel");
+  }
+}
+
+// A model for another robot: exit 1, a message naming both shapes, the file untouched.
+TEST_F(ServeProgram, AModelForAnotherRobotIsRefusedAndLeftAsItIs) {
+  KernelQLearnerConfig c;
+  c.state_dims = 7;
+  c.action_min = {0.0};
+  c.action_max = {1.0};
+  KernelQLearner(c).save(model());
+  const auto size = fs::file_size(model());
+  const auto written = fs::last_write_time(model());
+  ServerProcess p(kBinary, args(), dir_);
+  EXPECT_EQ(p.wait_for_exit(std::chrono::seconds(10)), 1);
+  const std::string err = p.err();
+  EXPECT_NE(err.find("robot.fido"), std::string::npos) << err;
+  EXPECT_NE(err.find("7 sensors and 1 action in [0, 1]"), std::string::npos) << err;
+  EXPECT_NE(err.find("this robot has "), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_EQ(fs::file_size(model()), size);
+  EXPECT_EQ(fs::last_write_time(model()), written);
 }
 
 TEST_F(ServeProgram, TheTokenCanComeFromTheEnvironment) {
@@ -132,6 +208,8 @@ TEST_F(ServeProgram, BadOptionsExit2WithOneLine) {
                                              {"--actions-per-reward", "0"},
                                              {"--mode", "fly"},
                                              {"--robot", "mars-rover"},
+                                             {"--learner", "discrete"},
+                                             {"--learner", ""},
                                              {"--bogus"}}) {
     ServerProcess p(kBinary, args(bad), dir_);
     EXPECT_EQ(p.wait_for_exit(std::chrono::seconds(10)), 2) << bad[0];
