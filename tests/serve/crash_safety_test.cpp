@@ -139,10 +139,13 @@ TEST_F(CrashSafety, SigkillWhileSavingEveryRewardNeverBreaksTheModel) {
 }
 
 TEST_F(CrashSafety, AFullDiskKeepsTheOldModelReportsTheErrorAndTheServerLearnsOn) {
+  // Enough rewards that half the model is far above what the program prints: the default kernel
+  // learner's file grows with the points it keeps (about 6.5 KB at 30 rewards).
+  constexpr int kTrained = 60;
   {
     ServerProcess p(kBinary, args("0"), dir_);
     ASSERT_TRUE(p.wait_until_listening()) << p.err();
-    reward(p, 30);
+    reward(p, kTrained);
     p.signal(SIGTERM);
     ASSERT_EQ(p.wait_for_exit(std::chrono::seconds(10)), 0) << p.err();
   }
@@ -151,7 +154,7 @@ TEST_F(CrashSafety, AFullDiskKeepsTheOldModelReportsTheErrorAndTheServerLearnsOn
   // A limit below the model's size, above what the program prints.
   ServerProcess p(kBinary, args("1"), dir_, static_cast<rlim_t>(before.size() / 2));
   ASSERT_TRUE(p.wait_until_listening()) << p.err();
-  EXPECT_EQ(status(p)["rewards"], 30);
+  EXPECT_EQ(status(p)["rewards"], kTrained);
   EXPECT_TRUE(status(p)["save_error"].is_null());
 
   reward(p, 5);  // each one saves, and each save fails
@@ -163,7 +166,7 @@ TEST_F(CrashSafety, AFullDiskKeepsTheOldModelReportsTheErrorAndTheServerLearnsOn
   const std::string error = s["save_error"];
   EXPECT_NE(error.find("robot.fido"), std::string::npos) << error;
   EXPECT_NE(error.find("File too large"), std::string::npos) << error;
-  EXPECT_EQ(s["saved_rewards"], 30);
+  EXPECT_EQ(s["saved_rewards"], kTrained);
   auto save = client(p).Post("/api/save", "", "application/json");
   ASSERT_TRUE(save);
   EXPECT_EQ(save->status, 503) << save->body;
@@ -174,7 +177,7 @@ TEST_F(CrashSafety, AFullDiskKeepsTheOldModelReportsTheErrorAndTheServerLearnsOn
   // Still running and learning.
   reward(p, 5);
   s = status(p);
-  EXPECT_EQ(s["rewards"], 40);
+  EXPECT_EQ(s["rewards"], kTrained + 10);
   EXPECT_EQ(s["mode"], "train");
   p.signal(SIGTERM);
   EXPECT_EQ(p.wait_for_exit(std::chrono::seconds(10)), 1) << "the final save fails too";
