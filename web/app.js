@@ -113,6 +113,16 @@
   const fmtSig = (x) => (typeof x !== 'number' || !isFinite(x) ? '—' : x !== 0 && Math.abs(x) < 0.01 ? x.toExponential(2) : x.toFixed(3));
   const signed = (x) => (x > 0 ? '+' : x < 0 ? '−' : '') + Math.abs(x).toFixed(2);
 
+  // Per learner kind: the short labels of the uncertainty and temperature charts, and the
+  // uncertainty chart's fixed range (the kernel learner's is a share, in [0, 1]).
+  const LEARNERS = {
+    kernel: { uncertainty: 'σ ÷ prior σ: 1 knows nothing', max: 1,
+              temperatureName: 'exploration', temperature: 'weight of σ in the choice' },
+    fido: { uncertainty: 'wire change at last reward', max: null,
+            temperatureName: 'temperature', temperature: 'Eq. 7, from uncertainty' },
+    unknown: { uncertainty: '', max: null, temperatureName: 'temperature', temperature: '' },
+  };
+
   function applyStatus(st) {
     const prev = status;
     status = st;
@@ -138,7 +148,13 @@
     $('fault').hidden = st.fault == null;
     $('fault-text').textContent = st.fault == null ? '' : String(st.fault);
 
-    $('task').textContent = st.robot + (st.task ? ' · ' + st.task : '') + (st.rate_hz ? ' · ' + st.rate_hz + ' Hz' : '');
+    $('task').textContent = st.robot + (st.task ? ' · ' + st.task : '') + (st.rate_hz ? ' · ' + st.rate_hz + ' Hz' : '') +
+      (st.learner ? ' · ' + st.learner + ' learner' : '');
+    // What the uncertainty means depends on the learner (docs/protocol.md, the status object).
+    const learner = LEARNERS[st.learner] || LEARNERS.unknown;
+    $('l-uncertainty').textContent = learner.uncertainty;
+    $('n-temperature').textContent = learner.temperatureName;
+    $('l-temperature').textContent = learner.temperature;
 
     let info;
     if (st.model == null) info = 'No --model file: save and load are off.';
@@ -658,7 +674,9 @@
     if (now - lastCharts < 250) return;  // 4 Hz is plenty for a 2-minute window
     lastCharts = now;
     drawChart('chart-reward', charts.reward, { min: -1, max: 1, dots: true });
-    drawChart('chart-uncertainty', charts.uncertainty, { color: '#b3007a' });
+    const kind = LEARNERS[status && status.learner] || LEARNERS.unknown;
+    drawChart('chart-uncertainty', charts.uncertainty,
+              kind.max == null ? { color: '#b3007a' } : { color: '#b3007a', min: 0, max: kind.max });
     drawChart('chart-temperature', charts.temperature, { color: '#0047b3' });
   }
 

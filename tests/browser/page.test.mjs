@@ -224,6 +224,16 @@ test('dragging the target with a mouse and a finger moves it in the world (y up)
   });
 });
 
+test('the page names the learner and labels its uncertainty', async () => {
+  const st = await status();
+  assert.equal(st.learner, 'kernel', 'fido serve runs the kernel learner by default');
+  assert.ok(st.uncertainty >= 0 && st.uncertainty <= 1, 'the kernel learner\'s uncertainty is a share');
+  await page.waitForFunction(() => document.getElementById('task').textContent.includes('kernel learner'));
+  assert.match(await page.textContent('#l-uncertainty'), /prior/);
+  assert.equal(await page.textContent('#n-temperature'), 'exploration');
+  assert.notEqual(await page.textContent('#v-uncertainty'), '—');
+});
+
 test('screenshots: phone and desktop', async () => {
   await page.click('#mode-run');  // the greedy policy drives on: a trail to show
   await statusWhere('run', (s) => s.mode === 'run');
@@ -285,6 +295,9 @@ test('a failed save is shown on the page, and training goes on', async () => {
   const model = process.env.FIDO_MODEL;
   assert.ok(model, 'set FIDO_MODEL to the server\'s --model (tests/browser/run.sh does)');
   assert.equal((await api('POST', '/api/mode', { mode: 'paused' })).code, 200);
+  // The pause saves in the background; a save waits for the file, and for every save before it,
+  // so that none lands after the file is taken away below.
+  assert.equal((await api('POST', '/api/save')).code, 200);
   // A folder where the model file was: the next save cannot be renamed over it.
   fs.rmSync(model, { force: true });
   fs.mkdirSync(path.join(model, 'in-the-way'), { recursive: true });
