@@ -1,5 +1,6 @@
 #include "persist/byte_io.h"
 
+#include <array>
 #include <bit>
 #include <cstring>
 #include <limits>
@@ -8,13 +9,22 @@
 
 namespace fido::persist {
 
-void ByteWriter::u32(std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) put(static_cast<std::uint8_t>(v >> (8 * i)));
+void ByteWriter::bytes(std::span<const std::uint8_t> data) {
+  if (out_ != nullptr) out_->insert(out_->end(), data.begin(), data.end());
+  written_ += data.size();
 }
 
-void ByteWriter::u64(std::uint64_t v) {
-  for (int i = 0; i < 8; ++i) put(static_cast<std::uint8_t>(v >> (8 * i)));
+void ByteWriter::little_endian(std::uint64_t v, std::size_t n) {
+  std::array<std::uint8_t, 8> le{};
+  for (std::size_t i = 0; i < n; ++i) le[i] = static_cast<std::uint8_t>(v >> (8 * i));
+  bytes(std::span(le).first(n));
 }
+
+void ByteWriter::u8(std::uint8_t v) { little_endian(v, 1); }
+
+void ByteWriter::u32(std::uint32_t v) { little_endian(v, 4); }
+
+void ByteWriter::u64(std::uint64_t v) { little_endian(v, 8); }
 
 void ByteWriter::f64(double v) { u64(std::bit_cast<std::uint64_t>(v)); }
 

@@ -23,7 +23,10 @@ class ByteWriter {
   // small heap never holds a buffer's geometric growth.
   ByteWriter() = default;
 
-  void u8(std::uint8_t v) { put(v); }
+  // Every write is a call that ends in bytes(), kept out of line: inlined, each byte's push_back
+  // and the vector's growth path were copied into every serialize function (1.6 KB of a
+  // Cortex-M4 firmware; docs/small-hardware.md, the core's code budget).
+  void u8(std::uint8_t v);
   void u32(std::uint32_t v);
   void u64(std::uint64_t v);
   void f64(double v);
@@ -31,18 +34,13 @@ class ByteWriter {
   void size(std::size_t v) { u64(static_cast<std::uint64_t>(v)); }
   void vector(const Vector& v);  // length + entries as f64
   void matrix(const Matrix& m);  // rows, cols + column-major entries as f64
-  void bytes(std::span<const std::uint8_t> data) {
-    if (out_ != nullptr) out_->insert(out_->end(), data.begin(), data.end());
-    written_ += data.size();
-  }
+  [[gnu::noinline]] void bytes(std::span<const std::uint8_t> data);
   // Bytes written (or counted) by this writer.
   std::size_t written() const { return written_; }
 
  private:
-  void put(std::uint8_t v) {
-    if (out_ != nullptr) out_->push_back(v);
-    ++written_;
-  }
+  // The low `n` bytes of `v`, least significant first.
+  [[gnu::noinline]] void little_endian(std::uint64_t v, std::size_t n);
   std::vector<std::uint8_t>* out_ = nullptr;
   std::size_t written_ = 0;
 };
