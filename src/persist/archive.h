@@ -182,6 +182,7 @@ class Reader {
   }
   void require_finite(double v, std::string_view what);
   [[noreturn]] void fail(std::string_view problem) const { in_.fail(problem); }
+  [[noreturn]] void fail(std::initializer_list<MessagePiece> problem) const { in_.fail(problem); }
 
   // The bytes underneath, for checks that need to know how many remain.
   ByteReader& bytes() { return in_; }
@@ -192,7 +193,7 @@ class Reader {
 };
 
 inline void Reader::require_finite(double v, std::string_view what) {
-  if (!std::isfinite(v)) in_.fail(std::string(what) + " is not a finite number");
+  if (!std::isfinite(v)) in_.fail({what, " is not a finite number"});
 }
 
 template <class T>
@@ -239,7 +240,7 @@ void Reader::operator()(T& value, std::string_view what) {
   } else if constexpr (std::is_unsigned_v<T>) {
     const std::uint64_t v = in_.u64(what);
     if (v > std::numeric_limits<T>::max()) {
-      in_.fail(std::string(what) + " holds " + std::to_string(v) + ", more than this platform can hold");
+      in_.fail({what, " holds ", v, ", more than this platform can hold"});
     }
     value = static_cast<T>(v);
   } else if constexpr (std::is_same_v<T, double>) {

@@ -39,14 +39,33 @@ void ByteWriter::matrix(const Matrix& m) {
   for (Eigen::Index i = 0; i < m.size(); ++i) f64(static_cast<double>(m.data()[i]));
 }
 
+std::string_view MessagePiece::text(char (&digits)[20]) const {
+  if (!is_number_) return text_;
+  std::size_t first = sizeof digits;  // 2^64 - 1 has 20 digits
+  std::uint64_t n = number_;
+  do {
+    digits[--first] = static_cast<char>('0' + n % 10);
+    n /= 10;
+  } while (n != 0);
+  return {digits + first, sizeof digits - first};
+}
+
 void ByteReader::fail(std::string_view problem) const {
-  throw ModelError(source_ + ": " + std::string(problem));
+  fail(std::initializer_list<MessagePiece>{problem});
+}
+
+void ByteReader::fail(std::initializer_list<MessagePiece> problem) const {
+  std::string message = source_;
+  message += ": ";
+  char digits[20];
+  for (const MessagePiece& piece : problem) message += piece.text(digits);
+  throw ModelError(message);
 }
 
 void ByteReader::need(std::size_t n, std::string_view what) {
   if (remaining() < n) {
-    fail("truncated while reading " + std::string(what) + " at byte " + std::to_string(offset_) +
-         " (needs " + std::to_string(n) + " more bytes, " + std::to_string(remaining()) + " left)");
+    fail({"truncated while reading ", what, " at byte ", offset_, " (needs ", n, " more bytes, ",
+          remaining(), " left)"});
   }
 }
 
@@ -73,7 +92,7 @@ double ByteReader::f64(std::string_view what) { return std::bit_cast<double>(u64
 
 bool ByteReader::boolean(std::string_view what) {
   const std::uint8_t v = u8(what);
-  if (v > 1) fail(std::string(what) + " holds " + std::to_string(v) + ", expected 0 or 1");
+  if (v > 1) fail({what, " holds ", v, ", expected 0 or 1"});
   return v == 1;
 }
 
@@ -81,12 +100,10 @@ std::size_t ByteReader::count(std::size_t item_bytes, std::string_view what) {
   const std::uint64_t n = u64(what);
   // On a 32-bit target a 64-bit count would wrap in the cast below (2^32 became 0).
   if (n > std::numeric_limits<std::size_t>::max()) {
-    fail(std::string(what) + " claims " + std::to_string(n) +
-         " items, more than this platform can address");
+    fail({what, " claims ", n, " items, more than this platform can address"});
   }
   if (item_bytes > 0 && n > remaining() / item_bytes) {
-    fail(std::string(what) + " claims " + std::to_string(n) + " items, more than the " +
-         std::to_string(remaining()) + " remaining bytes can hold");
+    fail({what, " claims ", n, " items, more than the ", remaining(), " remaining bytes can hold"});
   }
   return static_cast<std::size_t>(n);
 }
@@ -94,7 +111,7 @@ std::size_t ByteReader::count(std::size_t item_bytes, std::string_view what) {
 Vector ByteReader::vector(std::string_view what) {
   Vector v(static_cast<Eigen::Index>(count(8, what)));
   for (Eigen::Index i = 0; i < v.size(); ++i) v[i] = static_cast<Scalar>(f64(what));
-  if (!v.allFinite()) fail(std::string(what) + " holds a value that is not finite");
+  if (!v.allFinite()) fail({what, " holds a value that is not finite"});
   return v;
 }
 
@@ -104,29 +121,26 @@ Matrix ByteReader::matrix(std::string_view what) {
   // An empty matrix has no entries to bound its other dimension, but Eigen must still index it.
   constexpr auto kMaxDim = static_cast<std::size_t>(std::numeric_limits<Eigen::Index>::max());
   if (rows > kMaxDim || cols > kMaxDim) {
-    fail(std::string(what) + " claims " + std::to_string(rows) + " x " + std::to_string(cols) +
-         " entries, more than any matrix can have");
+    fail({what, " claims ", rows, " x ", cols, " entries, more than any matrix can have"});
   }
   if (rows != 0 && cols > remaining() / 8 / rows) {
-    fail(std::string(what) + " claims " + std::to_string(rows) + " x " + std::to_string(cols) +
-         " entries, more than the remaining bytes can hold");
+    fail({what, " claims ", rows, " x ", cols, " entries, more than the remaining bytes can hold"});
   }
   // Found by fuzzing: Eigen walks an empty matrix's other dimension (allFinite() over 0 x 2^60
   // never returned). No dimension of a model exceeds 2^20 (the largest replay capacity), so an
   // empty matrix may not either, and reading one stays quick.
   constexpr std::size_t kMaxEmptyDim = std::size_t{1} << 20;
   if ((rows == 0 && cols > kMaxEmptyDim) || (cols == 0 && rows > kMaxEmptyDim)) {
-    fail(std::string(what) + " claims " + std::to_string(rows) + " x " + std::to_string(cols) +
-         " entries, an empty matrix wider than any model has");
+    fail({what, " claims ", rows, " x ", cols, " entries, an empty matrix wider than any model has"});
   }
   Matrix m(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
   for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = static_cast<Scalar>(f64(what));
-  if (!m.allFinite()) fail(std::string(what) + " holds a value that is not finite");
+  if (!m.allFinite()) fail({what, " holds a value that is not finite"});
   return m;
 }
 
 void ByteReader::expect_end() const {
-  if (remaining() != 0) fail(std::to_string(remaining()) + " unexpected bytes after the model");
+  if (remaining() != 0) fail({remaining(), " unexpected bytes after the model"});
 }
 
 }  // namespace fido::persist

@@ -4,8 +4,10 @@
 // every failure throws ModelError naming the source.
 #pragma once
 
+#include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <initializer_list>
 #include <span>
 #include <string>
 #include <string_view>
@@ -45,6 +47,29 @@ class ByteWriter {
   std::size_t written_ = 0;
 };
 
+// One piece of a ModelError's message: text, or an unsigned number written in decimal.
+// ByteReader::fail({what, " claims ", n, " items"}) joins them in one out-of-line function, so a
+// check's failure costs a few stores where it is made; a chain of std::string operator+ and
+// std::to_string was copied, with its clean-up code, into every check (docs/small-hardware.md, the
+// core's code budget).
+class MessagePiece {
+ public:
+  MessagePiece(const char* text) : text_(text) {}
+  MessagePiece(std::string_view text) : text_(text) {}
+  MessagePiece(const std::string& text) : text_(text) {}
+  template <std::unsigned_integral T>
+    requires(!std::same_as<T, bool> && !std::same_as<T, char>)
+  MessagePiece(T number) : number_(number), is_number_(true) {}
+
+  // The text, or the number's decimal digits written into `digits`.
+  std::string_view text(char (&digits)[20]) const;
+
+ private:
+  std::string_view text_;
+  std::uint64_t number_ = 0;
+  bool is_number_ = false;
+};
+
 class ByteReader {
  public:
   ByteReader(std::span<const std::uint8_t> data, std::string source)
@@ -67,6 +92,8 @@ class ByteReader {
   const std::string& source() const { return source_; }
   // Throws ModelError "<source>: <problem>".
   [[noreturn]] void fail(std::string_view problem) const;
+  // Throws ModelError "<source>: " followed by the pieces.
+  [[noreturn]] void fail(std::initializer_list<MessagePiece> problem) const;
   // Throws unless every byte was consumed.
   void expect_end() const;
 

@@ -4,7 +4,7 @@ namespace fido::persist {
 
 void check_writer(Reader& ar, const std::string& writer) {
   if (writer.size() > kMaxWriterLength) {
-    ar.fail("corrupted: the writer's name is " + std::to_string(writer.size()) + " bytes long");
+    ar.fail({"corrupted: the writer's name is ", writer.size(), " bytes long"});
   }
   for (char c : writer) {
     if (c < 0x20 || c > 0x7e) ar.fail("corrupted: the writer's name is not printable text");

@@ -40,7 +40,7 @@ void validate_loaded(Reader& ar, const Config& config) {
   try {
     config.validate();
   } catch (const std::invalid_argument& e) {
-    ar.fail(std::string("invalid config: ") + e.what());
+    ar.fail({"invalid config: ", e.what()});
   }
 }
 

@@ -79,8 +79,8 @@ Frame open_frame(std::span<const std::uint8_t> bytes, const std::string& source)
     if (bytes.size() >= kMagic.size() && std::memcmp(bytes.data(), kMagic.data(), 8) != 0) {
       r.fail("not a Fido model (bad magic number)");
     }
-    r.fail("truncated: " + std::to_string(bytes.size()) + " bytes is shorter than any model (" +
-           std::to_string(kHeaderBytes + kTrailerBytes) + ")");
+    r.fail({"truncated: ", bytes.size(), " bytes is shorter than any model (", kHeaderBytes + kTrailerBytes,
+            ")"});
   }
   if (std::memcmp(bytes.data(), kMagic.data(), kMagic.size()) != 0) {
     r.fail("not a Fido model (bad magic number)");
@@ -88,20 +88,19 @@ Frame open_frame(std::span<const std::uint8_t> bytes, const std::string& source)
   for (std::size_t i = 0; i < kMagic.size(); ++i) r.u8();
   const std::uint32_t version = r.u32();
   if (version > kFormatVersion) {
-    r.fail("model format version " + std::to_string(version) +
-           " is newer than this build of Fido reads (version " + std::to_string(kFormatVersion) +
-           "); upgrade Fido to load it");
+    r.fail({"model format version ", version, " is newer than this build of Fido reads (version ",
+            kFormatVersion, "); upgrade Fido to load it"});
   }
   if (version == 0) r.fail("model format version 0 is not valid");
   const std::uint32_t found_kind = r.u32();
   const std::uint64_t payload = r.u64();
   const std::uint64_t expected = bytes.size() - kHeaderBytes - kTrailerBytes;
   if (payload > expected) {
-    r.fail("truncated: the header promises " + std::to_string(payload) + " payload bytes but only " +
-           std::to_string(expected) + " are present");
+    r.fail({"truncated: the header promises ", payload, " payload bytes but only ", expected,
+            " are present"});
   }
   if (payload < expected) {
-    r.fail(std::to_string(expected - payload) + " unexpected bytes after the model");
+    r.fail({expected - payload, " unexpected bytes after the model"});
   }
   const std::size_t body = kHeaderBytes + static_cast<std::size_t>(payload);
   ByteReader trailer(bytes.subspan(body), source);
@@ -115,7 +114,7 @@ Frame open_frame(std::span<const std::uint8_t> bytes, const std::string& source)
 Frame unframe_model(std::span<const std::uint8_t> bytes, ModelKind kind, const std::string& source) {
   const Frame frame = open_frame(bytes, source);
   if (frame.kind != kind) {
-    ByteReader(bytes, source).fail(std::string("holds ") + kind_name(frame.kind) + ", not " + kind_name(kind));
+    ByteReader(bytes, source).fail({"holds ", kind_name(frame.kind), ", not ", kind_name(kind)});
   }
   return frame;
 }

@@ -319,5 +319,49 @@ TEST(ByteReader, FailPrefixesTheSource) {
   EXPECT_EQ(r.source(), "/models/arm.fido");
 }
 
+// The message's exact text, numbers in decimal (fail() joins pieces instead of std::to_string).
+std::string message_of(const std::function<void()>& read) {
+  try {
+    read();
+  } catch (const ModelError& e) {
+    return e.what();
+  }
+  return "no ModelError";
+}
+
+TEST(ByteReader, MessagesWriteNumbersInDecimal) {
+  const std::vector<std::uint8_t> none;
+  const ByteReader r(none, "m.fido");
+  EXPECT_EQ(message_of([&] { r.fail({"a ", std::uint64_t{0}, " b ", kHuge, " c ", std::uint8_t{7}, "."}); }),
+            "m.fido: a 0 b 18446744073709551615 c 7.");
+  EXPECT_EQ(message_of([&] { r.fail({std::size_t{10}, std::string(" ten"), std::string_view(" and")}); }),
+            "m.fido: 10 ten and");
+
+  const std::vector<std::uint8_t> three = {1, 2, 3};
+  EXPECT_EQ(message_of([&] { ByteReader(three, "t.fido").u64("the seed"); }),
+            "t.fido: truncated while reading the seed at byte 0 (needs 8 more bytes, 3 left)");
+  const std::vector<std::uint8_t> flag = {2};
+  EXPECT_EQ(message_of([&] { ByteReader(flag, "f.fido").boolean("pending flag"); }),
+            "f.fido: pending flag holds 2, expected 0 or 1");
+  std::vector<std::uint8_t> lying;
+  ByteWriter(lying).u64(1000);
+  EXPECT_EQ(message_of([&] { ByteReader(lying, "c.fido").count(8, "replay size"); }),
+            "c.fido: replay size claims 1000 items, more than the 0 remaining bytes can hold");
+  std::vector<std::uint8_t> big;
+  ByteWriter wb(big);
+  wb.u64(3);
+  wb.u64(kHuge);
+  EXPECT_EQ(message_of([&] { ByteReader(big, "x.fido").matrix("weights"); }),
+            sizeof(std::size_t) == 8
+                ? "x.fido: weights claims 3 x 18446744073709551615 entries, more than any matrix can have"
+                : "x.fido: weights claims 18446744073709551615 items, more than this platform can address");
+  EXPECT_EQ(message_of([&] {
+              ByteReader rr(three, "e.fido");
+              rr.u8();
+              rr.expect_end();
+            }),
+            "e.fido: 2 unexpected bytes after the model");
+}
+
 }  // namespace
 }  // namespace fido::persist
