@@ -62,11 +62,9 @@ void ByteReader::fail(std::initializer_list<MessagePiece> problem) const {
   throw ModelError(message);
 }
 
-void ByteReader::need(std::size_t n, std::string_view what) {
-  if (remaining() < n) {
-    fail({"truncated while reading ", what, " at byte ", offset_, " (needs ", n, " more bytes, ",
-          remaining(), " left)"});
-  }
+void ByteReader::fail_truncated(std::size_t n, std::string_view what) const {
+  fail({"truncated while reading ", what, " at byte ", offset_, " (needs ", n, " more bytes, ",
+        remaining(), " left)"});
 }
 
 std::uint8_t ByteReader::u8(std::string_view what) {

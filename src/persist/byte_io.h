@@ -98,7 +98,11 @@ class ByteReader {
   void expect_end() const;
 
  private:
-  void need(std::size_t n, std::string_view what);
+  void need(std::size_t n, std::string_view what) {
+    if (remaining() < n) fail_truncated(n, what);
+  }
+  // Out of line, so that every read carries a call, not the message's construction.
+  [[noreturn, gnu::noinline]] void fail_truncated(std::size_t n, std::string_view what) const;
   std::span<const std::uint8_t> data_;
   std::size_t offset_ = 0;
   std::string source_;
