@@ -68,11 +68,15 @@ void IncrementalCholesky::remove_first() {
 }
 
 void IncrementalCholesky::solve_lower(Eigen::Ref<Eigen::VectorXd> b) const {
+  // Column by column, so that L is read down its (contiguous) columns. Each b(i) still has the
+  // terms L(i, k) b(k) subtracted in the order k = 0, 1, ... and is then divided by L(i, i): the
+  // same operations, in the same order, as the row-by-row substitution.
   const auto n = static_cast<Index>(size_);
-  for (Index i = 0; i < n; ++i) {
-    double s = b(i);
-    for (Index k = 0; k < i; ++k) s -= lower_(i, k) * b(k);
-    b(i) = s / lower_(i, i);
+  for (Index j = 0; j < n; ++j) {
+    const double bj = b(j) / lower_(j, j);
+    b(j) = bj;
+    const double* column = lower_.col(j).data();
+    for (Index i = j + 1; i < n; ++i) b(i) -= column[i] * bj;
   }
 }
 
