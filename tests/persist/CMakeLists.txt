@@ -14,7 +14,8 @@ fido_set_warnings(make_model_fixtures)
 # The model fuzz targets (fuzz/), run over their seeds and past findings in the ordinary build.
 fido_test(model_fuzz_regression_test model_fuzz_regression_test.cpp
           ${PROJECT_SOURCE_DIR}/fuzz/control_system_model.cpp
-          ${PROJECT_SOURCE_DIR}/fuzz/discrete_q_learner_model.cpp)
+          ${PROJECT_SOURCE_DIR}/fuzz/discrete_q_learner_model.cpp
+          ${PROJECT_SOURCE_DIR}/fuzz/kernel_q_learner_model.cpp)
 target_include_directories(model_fuzz_regression_test PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
 target_compile_definitions(model_fuzz_regression_test PRIVATE FIDO_FUZZ_REGRESSION
                            "FIDO_FUZZ_DIR=\"${PROJECT_SOURCE_DIR}/fuzz\""
