@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,6 +43,7 @@ Outcome run_task(const std::string& name, std::size_t runs) {
 
 void expect_learns(const std::string& name, std::size_t min_solved, std::size_t max_median) {
   const Outcome o = run_task(name, 40);
+  std::printf("%s: %zu of 40 solved, median %zu rewards\n", name.c_str(), o.solved, o.median);
   EXPECT_GE(o.solved, min_solved) << name;
   EXPECT_LE(o.median, max_median) << name << ": median rewards to solve";
 }
