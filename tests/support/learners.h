@@ -75,7 +75,13 @@ template <>
 struct LearnerTraits<KernelQLearner> {
   static constexpr const char* kName = "KernelQLearner";
   static constexpr bool kHasNetwork = false;
-  static void set_memory(KernelQLearnerConfig& c, std::size_t points) { c.memory_capacity = points; }
+  // A memory that fills to `points` and stays full: the suites that count its filling feed random
+  // rewards, on which the change detector may fire (whether it does within 60 rewards depends on
+  // the last bits of the platform's arithmetic) and keep only the points since the change.
+  static void set_memory(KernelQLearnerConfig& c, std::size_t points) {
+    c.memory_capacity = points;
+    c.change_window = 0;
+  }
   static void set_replay(KernelQLearnerConfig&, bool) {}  // its memory is its model
   static KernelQLearnerConfig config(std::uint64_t seed) {
     KernelQLearnerConfig c;
