@@ -93,6 +93,12 @@ void KernelQLearner::Impl::load_state(std::span<const double> values, std::vecto
       throw std::invalid_argument(std::string(kOwner) + ": " + what + "[" + std::to_string(i) +
                                   "] is not finite");
     }
+    // The same contract as the other learners in this build: a float build (FIDO_SCALAR=float)
+    // refuses a value beyond FLT_MAX, although this learner computes in double and would clamp it.
+    if (std::abs(values[i]) > util::kMaxScalarInput) {
+      throw std::invalid_argument(std::string(kOwner) + ": " + what + "[" + std::to_string(i) + "] = " +
+                                  std::to_string(values[i]) + " is beyond the range of this build's scalar");
+    }
   }
   for (std::size_t i = 0; i < values.size(); ++i) into[i] = std::clamp(values[i], -kStateLimit, kStateLimit);
 }
