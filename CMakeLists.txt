@@ -213,6 +213,9 @@ if(FIDO_BUILD_TOOLS)
       src/serve/http_server.cpp
       src/serve/learner_kind.cpp
       src/serve/model_saver.cpp
+      src/serve/protocol_robot.cpp
+      src/serve/robot_link.cpp
+      src/serve/robot_protocol.cpp
       src/serve/sim_robot.cpp
       src/serve/status_json.cpp
       src/serve/training_session.cpp

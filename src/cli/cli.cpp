@@ -264,16 +264,22 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
 
   ServeOptions serve;
   CLI::App* serve_app = app.add_subcommand(
-      "serve", "Serve the training app: a person trains the (simulated) robot from a browser.");
-  serve_app->add_option("--robot", serve.robot, "Robot backend")
-      ->check(CLI::IsMember({"sim"}))
+      "serve", "Serve the training app: a person trains the robot (real or simulated) from a "
+               "browser.");
+  serve_app->add_option("--robot", serve.robot,
+                        "The robot: sim (the built-in simulator), exec:COMMAND (a program speaking "
+                        "the robot protocol on stdin/stdout, run by /bin/sh -c), "
+                        "serial:DEVICE[,baud=N] or tcp:HOST:PORT (docs/robot-protocol.md)")
+      ->type_name("ROBOT")
+      ->capture_default_str();
+  serve_app->add_option("--robot-timeout", serve.robot_timeout_ms,
+                        "Milliseconds a real robot may take to answer an action before it is a "
+                        "fault")
+      ->check(CLI::Range(1, 60000))
+      ->type_name("MS")
       ->capture_default_str();
   serve_app->add_option("--task", serve.task,
-                        "The simulator's task (" +
-                            join(registry.suites.empty() ? registry.names
-                                                         : registry.suites.front().tasks,
-                                 ", ") +
-                            ")")
+                        "The simulator's task (" + join(registry.names, ", ") + ")")
       ->type_name("NAME")
       ->capture_default_str();
   serve_app->add_option("--host", serve.host, "Address to listen on; 0.0.0.0 for every interface")

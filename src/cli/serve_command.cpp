@@ -9,12 +9,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <ostream>
 #include <stdexcept>
 
 #include "cli.h"
 #include "fido/errors.h"
 #include "fido/serve/http_server.h"
+#include "fido/serve/protocol_robot.h"
 #include "fido/serve/sim_robot.h"
 #include "fido/serve/training_session.h"
 #include "terminal_qr.h"
@@ -70,13 +72,39 @@ serve::SessionConfig session_config(const ServeOptions& o) {
   return c;
 }
 
+// The simulator, or a real robot over the robot protocol (its hello read before this returns).
+std::unique_ptr<serve::Robot> open_robot(const ServeOptions& options, const Environment& env) {
+  if (options.robot == "sim") {
+    try {
+      return std::make_unique<serve::SimRobot>(options.task, options.seed);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--task: ") + e.what());
+    }
+  }
+  serve::RobotAddress address;
+  try {
+    address = serve::RobotAddress::parse(options.robot);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--robot: ") + e.what());
+  }
+  serve::ProtocolRobotOptions robot_options;
+  robot_options.answer_timeout = std::chrono::milliseconds(options.robot_timeout_ms);
+  // The robot's stderr lines arrive on a thread of their own.
+  robot_options.log = [&log = env.err](std::string_view line) {
+    static std::mutex mutex;
+    std::lock_guard lock(mutex);
+    log << line << std::endl;
+  };
+  try {
+    return std::make_unique<serve::ProtocolRobot>(std::move(address), robot_options);
+  } catch (const serve::RobotFault& e) {
+    throw std::runtime_error(std::string("the robot did not start: ") + e.what());
+  }
+}
+
 }  // namespace
 
 int run_serve(const ServeOptions& options, const Environment& env) {
-  if (options.robot != "sim") {
-    throw UsageError("--robot must be sim (the built-in simulator); real drivers plug into the "
-                     "Robot interface");
-  }
   const serve::SessionConfig config = session_config(options);
   serve::ServerConfig server_config;
   server_config.host = options.host;
@@ -93,20 +121,15 @@ int run_serve(const ServeOptions& options, const Environment& env) {
     throw UsageError(e.what());
   }
 
-  std::unique_ptr<serve::SimRobot> robot;
-  try {
-    robot = std::make_unique<serve::SimRobot>(options.task, options.seed);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("--task: ") + e.what());
-  }
-
   // Signals are taken by sigwait() below, so every thread must block them: block them before any
-  // thread starts.
+  // thread starts (an exec: robot's stderr reader is one).
   sigset_t signals;
   sigemptyset(&signals);
   sigaddset(&signals, SIGINT);
   sigaddset(&signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  std::unique_ptr<serve::Robot> robot = open_robot(options, env);
   // A file-size limit (RLIMIT_FSIZE) must fail a save with EFBIG, reported in the status, rather
   // than kill the program that is driving the robot.
   signal(SIGXFSZ, SIG_IGN);
@@ -126,7 +149,10 @@ int run_serve(const ServeOptions& options, const Environment& env) {
     learner += " (the kind " + config.model->string() + " holds; --learner " + options.learner +
                " is for new models)";
   }
-  env.out << "fido serve: robot sim, task " << options.task << ", " << learner << ", mode "
+  const std::string robot_text = status.transport == "sim"
+                                     ? "robot sim, task " + options.task
+                                     : "robot " + status.robot + " (" + options.robot + ")";
+  env.out << "fido serve: " << robot_text << ", " << learner << ", mode "
           << serve::to_string(status.mode) << ", " << status.rewards << " rewards so far"
           << (config.model ? ", model " + config.model->string() : std::string(", no --model"))
           << '\n';

@@ -9,7 +9,8 @@ namespace fido::cli {
 struct Environment;
 
 struct ServeOptions {
-  std::string robot = "sim";
+  std::string robot = "sim";  // sim, exec:COMMAND, serial:DEVICE[,baud=N] or tcp:HOST:PORT
+  int robot_timeout_ms = 500;
   std::string task = "drive";
   std::string host = "127.0.0.1";
   int port = 8080;

@@ -2,34 +2,27 @@
 
 #include <stdexcept>
 
-#include "fido/sim/benchmark_tasks.h"
-
 namespace fido::serve {
-namespace {
-
-const sim::World* world_of(const sim::Task& task) {
-  if (const auto* t = dynamic_cast<const sim::FlashTask*>(&task)) return &t->world();
-  if (const auto* t = dynamic_cast<const sim::FloatTask*>(&task)) return &t->world();
-  if (const auto* t = dynamic_cast<const sim::DriveTask*>(&task)) return &t->world();
-  if (const auto* t = dynamic_cast<const sim::LineTask*>(&task)) return &t->world();
-  return nullptr;
-}
-
-}  // namespace
 
 SimRobot::SimRobot(std::string_view task, std::uint64_t seed)
     : task_(sim::make_task(task)), spec_task_(task), seed_(seed) {
-  if (world_of(*task_) == nullptr) {
-    throw std::invalid_argument("SimRobot: task '" + spec_task_ + "' has no world to show");
-  }
   const sim::TaskSpec& t = task_->spec();
   spec_.name = "sim";
+  spec_.transport = "sim";
   spec_.sensor_dims = t.state_dims;
   spec_.action_min = t.action_min;
   spec_.action_max = t.action_max;
   // Motors at rest; for flash, the LED off.
   spec_.stop_action.assign(t.action_min.size(), 0.0);
   spec_.has_taskmaster = true;
+  // The tasks' inputs are the learner's own: named by position, in the range they are clamped to.
+  for (std::size_t i = 0; i < t.state_dims; ++i) {
+    spec_.sensors.push_back({"s" + std::to_string(i + 1), -1.0, 1.0, 0.0});
+  }
+  for (std::size_t i = 0; i < t.action_min.size(); ++i) {
+    spec_.actuators.push_back({"a" + std::to_string(i + 1), t.action_min[i], t.action_max[i],
+                               spec_.stop_action[i]});
+  }
   restart();
 }
 
@@ -49,26 +42,26 @@ void SimRobot::act(std::span<const double> action) {
 }
 
 void SimRobot::stop() noexcept {
-  // The simulated robot moves only when stepped, so stopping is showing the stop outputs.
+  // The simulated robot moves only when stepped, so stopping is showing the stop outputs: motors
+  // at rest and the LED off.
   world_.outputs.motors.assign(world_.outputs.motors.size(), 0.0);
-  if (spec_task_ == "flash") world_.outputs.led = {};
+  world_.outputs.led = {};
 }
 
+const sim::World* SimRobot::scene() const { return has_scene_ ? &world_ : nullptr; }
+
 bool SimRobot::move_object(std::string_view object, sim::Vec2 position) {
-  if (object != "target" && object != "beacon") return false;
-  if (auto* t = dynamic_cast<sim::DriveTask*>(task_.get())) {
-    t->move_target(position);
-  } else if (auto* f = dynamic_cast<sim::FloatTask*>(task_.get())) {
-    f->move_target(position);
-  } else {
-    return false;
-  }
+  if (!task_->move_object(object, position)) return false;
   refresh_world();
   return true;
 }
 
 void SimRobot::refresh_world() {
-  world_ = *world_of(*task_);  // assignment reuses the trail's storage
+  const sim::World* scene = task_->scene();
+  has_scene_ = scene != nullptr;
+  if (!has_scene_) return;
+  world_ = *scene;  // assignment reuses the trail's storage
+  // The robot's bearing sensor reads the beacon, which marks the target wherever there is one.
   if (world_.target.present) {
     world_.beacon.present = true;
     world_.beacon.position = world_.target.position;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "fido/sim/benchmark_tasks.h"
+#include "fido/sim/world.h"
 
 namespace fido::serve {
 namespace {
@@ -14,20 +15,23 @@ json optional_to_json(const std::optional<T>& value) {
   return value ? json(*value) : json(nullptr);
 }
 
+// Each channel with its value now, or null before there is one.
+json channels_to_json(const std::vector<RobotChannel>& channels, const std::vector<double>& values,
+                      bool actuators) {
+  json out = json::array();
+  for (std::size_t i = 0; i < channels.size(); ++i) {
+    const RobotChannel& c = channels[i];
+    json item{{"name", c.name}, {"min", c.min}, {"max", c.max}};
+    if (actuators) item["stop"] = c.stop;
+    item["value"] = i < values.size() ? json(values[i]) : json(nullptr);
+    out.push_back(std::move(item));
+  }
+  return out;
+}
+
 json point(sim::Vec2 p) { return json{{"x", p.x}, {"y", p.y}}; }
 
 constexpr double kRobotRadius = sim::kWheelbase / 2;  // px, as render_svg draws the body
-constexpr double kArenaRadius = 800.0;  // px: float and drive targets lie within 768
-
-json view_of(const sim::World& world, const std::string& task) {
-  if (task == "line" || task == "noisy-line") {
-    // The line is the x-axis and the robot drives along it: follow it in x.
-    return json{{"x", world.robot.position.x}, {"y", 0.0}, {"radius", 400.0}};
-  }
-  if (task == "flash") return json{{"x", 0.0}, {"y", 0.0}, {"radius", 200.0}};
-  return json{{"x", 0.0}, {"y", 0.0}, {"radius", kArenaRadius}};
-}
-
 }  // namespace
 
 json status_to_json(const SessionStatus& s) {
@@ -43,6 +47,10 @@ json status_to_json(const SessionStatus& s) {
       {"autoreward", s.autoreward},
       {"last_reward", optional_to_json(s.last_reward)},
       {"robot", s.robot},
+      {"transport", s.transport},
+      {"sensors", channels_to_json(s.sensors, s.readings, false)},
+      {"actuators", channels_to_json(s.actuators, s.outputs, true)},
+      {"watchdog_ms", optional_to_json(s.watchdog_ms)},
       {"task", optional_to_json(s.task)},
       {"state", s.state},
       {"action", s.action},
@@ -54,7 +62,7 @@ json status_to_json(const SessionStatus& s) {
   };
 }
 
-json world_to_json(const sim::World& world, const std::string& task) {
+json world_to_json(const sim::World& world, const sim::SceneView& view) {
   json trail = json::array();
   for (const sim::Vec2& p : world.trail) trail.push_back(json::array({p.x, p.y}));
   json w{
@@ -71,7 +79,7 @@ json world_to_json(const sim::World& world, const std::string& task) {
       {"led", {{"r", world.outputs.led.r}, {"g", world.outputs.led.g}, {"b", world.outputs.led.b}}},
       {"buzzer", {{"tone_hz", world.outputs.buzzer.tone_hz}, {"volume", world.outputs.buzzer.volume}}},
       {"motors", world.outputs.motors},
-      {"view", view_of(world, task)},
+      {"view", {{"x", view.centre.x}, {"y", view.centre.y}, {"radius", view.radius}}},
   };
   if (world.target.present) {
     json t = point(world.target.position);
@@ -84,7 +92,7 @@ json world_to_json(const sim::World& world, const std::string& task) {
     l["direction"] = world.line.direction;
     w["line"] = std::move(l);
   }
-  if (task == "flash") w["light"] = world.ambient_light;
+  if (view.shows_light) w["light"] = world.ambient_light;
   return w;
 }
 

@@ -6,12 +6,13 @@
 #include <nlohmann/json.hpp>
 
 #include "fido/serve/training_session.h"
+#include "fido/sim/task.h"
 #include "fido/sim/world.h"
 
 namespace fido::serve {
 
 nlohmann::json status_to_json(const SessionStatus& status);
-// `task` picks what the snapshot's "view" and "light" show.
-nlohmann::json world_to_json(const sim::World& world, const std::string& task);
+// `view` is the snapshot's "view", and says whether it shows "light".
+nlohmann::json world_to_json(const sim::World& world, const sim::SceneView& view);
 
 }  // namespace fido::serve

@@ -1,5 +1,6 @@
 #include "fido/serve/training_session.h"
 
+#include <algorithm>
 #include <cmath>
 #include <condition_variable>
 #include <deque>
@@ -11,7 +12,6 @@
 #include <utility>
 
 #include "fido/errors.h"
-#include "fido/serve/sim_robot.h"
 #include "learner_kind.h"
 #include "model_saver.h"
 #include "status_json.h"
@@ -49,6 +49,8 @@ namespace {
 
 // How long a caller waits for the learner thread to take a command.
 constexpr std::chrono::seconds kCommandTimeout{10};
+constexpr std::chrono::milliseconds kFirstReconnectBackoff{500};
+constexpr std::chrono::milliseconds kMaxReconnectBackoff{8000};
 
 }  // namespace
 
@@ -83,6 +85,13 @@ struct TrainingSession::State {
       }
       if (stopping) return;
       const auto now = std::chrono::steady_clock::now();
+      if (resume_mode && now >= next_reconnect) {
+        lock.unlock();
+        try_reconnect();
+        publish();
+        lock.lock();
+        continue;
+      }
       if (now >= next_tick) {
         lock.unlock();
         tick();
@@ -105,6 +114,8 @@ struct TrainingSession::State {
           state = robot->sense();
           action = std::as_const(*learner).best_action(state);
           robot->act(action);
+          outputs = action;
+          robot->take_reward();  // rewards apply in train mode only
           ++actions;
           world_changed = true;
           return;
@@ -120,12 +131,15 @@ struct TrainingSession::State {
           state = robot->sense();
           action = learner->choose_action(state);
           robot->act(action);
+          outputs = action;
           rewarded_state = state;
           rewarded_action = action;
           holding = false;
           ++actions;
           ++actions_since_reward;
           world_changed = true;
+          // A button or bumper on the robot rewards the action it answered, as the page would.
+          if (const auto r = robot->take_reward()) apply_reward(*r);
           return;
         }
       }
@@ -142,17 +156,52 @@ struct TrainingSession::State {
   // Train mode, waiting for a reward: the robot outputs its stop action, once.
   void hold() {
     if (holding) return;
-    robot->stop();
+    stop_robot();
     holding = true;
     world_changed = true;
   }
 
+  void stop_robot() {
+    robot->stop();
+    outputs = robot->spec().stop_action;
+  }
+
+  // A robot failure: stop it, pause, keep what was learned in the model file.
   void fail(const std::string& what) {
     fault = what;
+    faulted = true;
+    resume_mode.reset();
     mode = Mode::paused;
-    robot->stop();
+    stop_robot();
     holding = false;
     world_changed = true;
+    save_async();
+  }
+
+  // Reconnects a faulted robot, then resumes in resume_mode; on failure, tries again later.
+  void try_reconnect() {
+    try {
+      robot->reconnect();
+    } catch (const std::exception& e) {
+      const auto wait = reconnect_backoff;
+      reconnect_backoff = std::min(2 * reconnect_backoff, kMaxReconnectBackoff);
+      next_reconnect = std::chrono::steady_clock::now() + wait;
+      fault = std::string("reconnecting failed: ") + e.what() + " (next try in " +
+              std::to_string(wait.count()) + " ms)";
+      world_changed = true;
+      return;
+    }
+    faulted = false;
+    fault.reset();
+    mode = *resume_mode;
+    resume_mode.reset();
+    reconnect_backoff = kFirstReconnectBackoff;
+    // A reward after this applies to an action taken after it.
+    forget_rewarded_action();
+    actions_since_reward = 0;
+    holding = false;
+    world_changed = true;
+    save_async();
   }
 
   // The reward applies to the last action taken before it arrived; a second reward before the
@@ -192,6 +241,18 @@ struct TrainingSession::State {
   }
 
   void do_set_mode(Mode m) {
+    resume_mode.reset();
+    if (faulted && m != Mode::paused) {
+      // The robot must come back first: the loop reconnects it at once (opening a link may take
+      // seconds, which a command must not wait for), and retries until it succeeds or the person
+      // pauses.
+      resume_mode = m;
+      reconnect_backoff = kFirstReconnectBackoff;
+      next_reconnect = std::chrono::steady_clock::now();
+      fault = "reconnecting the robot after: " + fault.value_or("a fault");
+      world_changed = true;
+      return;
+    }
     if (m != mode) {
       mode = m;
       save_async();
@@ -201,7 +262,7 @@ struct TrainingSession::State {
     forget_rewarded_action();
     actions_since_reward = 0;
     holding = false;
-    if (m == Mode::paused) robot->stop();
+    if (m == Mode::paused) stop_robot();
     world_changed = true;
   }
 
@@ -231,14 +292,13 @@ struct TrainingSession::State {
   }
 
   void do_move(std::string_view object, sim::Vec2 p) {
-    auto* sim_robot = dynamic_cast<SimRobot*>(robot.get());
-    if (sim_robot == nullptr) throw CommandRefused("this robot has no world to edit");
+    if (robot->scene() == nullptr) throw CommandRefused("this robot has no world to edit");
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
       throw std::invalid_argument("x and y must be finite numbers");
     }
-    if (!sim_robot->move_object(object, p)) {
-      throw CommandRefused("the " + sim_robot->task_name() + " task has no " +
-                           std::string(object) + " to move");
+    if (!robot->move_object(object, p)) {
+      throw CommandRefused("the " + robot->scene_name() + " task has no " + std::string(object) +
+                           " to move");
     }
     world_changed = true;
   }
@@ -259,11 +319,18 @@ struct TrainingSession::State {
                            actions_since_reward >= config.actions_per_reward;
     s.autoreward = config.autoreward;
     s.last_reward = last_reward;
-    s.robot = robot->spec().name;
-    auto* sim_robot = dynamic_cast<const SimRobot*>(robot.get());
-    if (sim_robot) s.task = sim_robot->task_name();
+    const RobotSpec& spec = robot->spec();
+    s.robot = spec.name;
+    s.transport = spec.transport;
+    if (std::string task = robot->scene_name(); !task.empty()) s.task = std::move(task);
     s.state = state;
     s.action = action;
+    s.sensors = spec.sensors;
+    s.actuators = spec.actuators;
+    s.readings = robot->readings();
+    if (s.readings.empty()) s.readings = state;
+    s.outputs = outputs;
+    s.watchdog_ms = spec.watchdog_ms;
     s.fault = fault;
     if (config.model) s.model = config.model->string();
     if (saver) {
@@ -281,9 +348,10 @@ struct TrainingSession::State {
     s.rate_hz = config.rate_hz;
 
     std::shared_ptr<const std::string> world;
-    if (sim_robot && (world_changed || !published_world)) {
+    const sim::World* scene = robot->scene();
+    if (scene && (world_changed || !published_world)) {
       world = std::make_shared<const std::string>(
-          world_to_json(sim_robot->world(), sim_robot->task_name()).dump());
+          world_to_json(*scene, robot->scene_view()).dump());
       world_changed = false;
     }
     std::lock_guard lock(published_mutex);
@@ -344,6 +412,12 @@ struct TrainingSession::State {
   std::optional<std::string> save_error;
   std::optional<std::uint64_t> saved_rewards;
   std::vector<double> state, action;
+  std::vector<double> outputs;  // what the actuators output now
+  // After a fault: the robot must reconnect before it moves again.
+  bool faulted = false;
+  std::optional<Mode> resume_mode;  // reconnecting, to resume in this mode
+  std::chrono::steady_clock::time_point next_reconnect{};
+  std::chrono::milliseconds reconnect_backoff = kFirstReconnectBackoff;
   // The last train action and its state: what a reward applies to. Empty before the first train
   // action, and again after a mode change, a load or a reset.
   std::vector<double> rewarded_state, rewarded_action;
@@ -377,7 +451,7 @@ TrainingSession::TrainingSession(std::unique_ptr<Robot> robot, SessionConfig con
     if (std::filesystem::exists(*s.config.model)) s.saved_rewards = s.learner->stats().rewards;
   }
   s.mode = s.config.initial_mode;
-  if (s.mode == Mode::paused) s.robot->stop();
+  if (s.mode == Mode::paused) s.stop_robot();
   s.publish();
   s.thread = std::thread([&s] { s.loop(); });
 }

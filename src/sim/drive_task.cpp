@@ -59,6 +59,12 @@ double DriveTask::distance() const { return detail::target_distance(world_); }
 
 void DriveTask::move_target(Vec2 target) { detail::move_target(world_, target, spec_.name); }
 
+bool DriveTask::move_object(std::string_view object, Vec2 position) {
+  if (object != "target" && object != "beacon") return false;
+  move_target(position);
+  return true;
+}
+
 std::vector<double> DriveTask::observe() const {
   const auto s = drive_state(world_.robot, world_.target.position);
   return {s.begin(), s.end()};

@@ -54,6 +54,12 @@ double FloatTask::distance() const { return detail::target_distance(world_); }
 
 void FloatTask::move_target(Vec2 target) { detail::move_target(world_, target, spec_.name); }
 
+bool FloatTask::move_object(std::string_view object, Vec2 position) {
+  if (object != "target" && object != "beacon") return false;
+  move_target(position);
+  return true;
+}
+
 std::vector<double> FloatTask::observe() const {
   const auto s = float_state(world_.robot.position, world_.target.position);
   return {s.begin(), s.end()};

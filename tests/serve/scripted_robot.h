@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <optional>
 #include <span>
+#include <utility>
 #include <stdexcept>
 #include <vector>
 
@@ -17,6 +18,10 @@ struct RobotLog {
   std::atomic<std::size_t> acts{0};
   std::atomic<std::size_t> stops{0};
   std::atomic<std::size_t> restarts{0};
+  std::atomic<std::size_t> reconnects{0};
+  std::atomic<bool> fail_reconnect{false};
+  // Each act is answered with this reward from the robot itself (a button on it); 0 = none.
+  std::atomic<double> robot_reward{0.0};
   // act() throws from this act on (1-based); 0 = never.
   std::atomic<std::size_t> fail_at_act{0};
   std::atomic<bool> fail_sense{false};
@@ -41,6 +46,16 @@ class ScriptedRobot final : public Robot {
     const std::size_t n = ++log_.acts;
     if (log_.fail_at_act != 0 && n >= log_.fail_at_act) throw std::runtime_error("motor driver fault");
     last_ = action[0];
+    pending_reward_ = log_.robot_reward.load();
+  }
+  std::optional<double> take_reward() override {
+    const double r = std::exchange(pending_reward_, 0.0);
+    if (r == 0.0) return std::nullopt;
+    return r;
+  }
+  void reconnect() override {
+    ++log_.reconnects;
+    if (log_.fail_reconnect) throw RobotFault("the robot's port is gone");
   }
   void stop() noexcept override { ++log_.stops; }
   std::optional<double> taskmaster_reward() const override {
@@ -53,6 +68,7 @@ class ScriptedRobot final : public Robot {
   RobotLog& log_;
   RobotSpec spec_;
   double last_ = 0.0;
+  double pending_reward_ = 0.0;
 };
 
 }  // namespace fido::serve::testing

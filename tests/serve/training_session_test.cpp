@@ -150,11 +150,63 @@ TEST(TrainingSession, ARobotFailurePausesAndIsReported) {
   EXPECT_EQ(s.mode, Mode::paused);
   EXPECT_NE(s.fault->find("motor driver fault"), std::string::npos) << *s.fault;
   EXPECT_GE(log.stops, 1u);
-  // Switching back on clears the fault (and, while it persists, fails again).
+  // Switching back on reconnects the robot first, then clears the fault and runs.
   log.fail_at_act = 0;
-  EXPECT_FALSE(session.set_mode(Mode::run).fault.has_value());
+  const SessionStatus resuming = session.set_mode(Mode::run);
+  EXPECT_EQ(resuming.mode, Mode::paused);
+  ASSERT_TRUE(resuming.fault.has_value());
+  EXPECT_NE(resuming.fault->find("reconnecting"), std::string::npos) << *resuming.fault;
+  ASSERT_TRUE(eventually([&] {
+    const SessionStatus now = session.status();
+    return now.mode == Mode::run && !now.fault;
+  }));
+  EXPECT_EQ(log.reconnects, 1u);
   const std::size_t acts = log.acts;
   ASSERT_TRUE(eventually([&] { return log.acts > acts + 3; }));
+}
+
+TEST(TrainingSession, AFailedReconnectIsRetriedUntilThePersonPauses) {
+  RobotLog log;
+  log.fail_at_act = 2;
+  log.fail_reconnect = true;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), fast(Mode::run));
+  ASSERT_TRUE(eventually([&] { return session.status().fault.has_value(); }));
+  session.set_mode(Mode::train);
+  ASSERT_TRUE(eventually([&] {
+    const SessionStatus now = session.status();
+    return now.fault && now.fault->find("reconnecting failed: the robot's port is gone") !=
+                            std::string::npos;
+  }));
+  EXPECT_EQ(session.status().mode, Mode::paused);
+  // It retries after 0.5 s, then 1 s: a second try comes, and the robot never acted meanwhile.
+  const std::size_t acts = log.acts;
+  ASSERT_TRUE(eventually([&] { return log.reconnects >= 2u; }));
+  EXPECT_EQ(log.acts, acts);
+  // Pausing gives up; no more tries.
+  session.set_mode(Mode::paused);
+  const std::size_t tries = log.reconnects;
+  std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+  EXPECT_EQ(log.reconnects, tries);
+  // The robot is back: train reconnects and trains.
+  log.fail_reconnect = false;
+  log.fail_at_act = 0;
+  session.set_mode(Mode::train);
+  ASSERT_TRUE(eventually([&] { return session.status().mode == Mode::train; }));
+  EXPECT_FALSE(session.status().fault.has_value());
+}
+
+TEST(TrainingSession, TheRobotsOwnRewardsTrainLikeThePagesInTrainModeOnly) {
+  RobotLog log;
+  log.robot_reward = 0.5;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), fast());
+  // Each action's answer rewards it, so the session never waits for the page.
+  ASSERT_TRUE(eventually([&] { return session.status().rewards >= 5u; }));
+  EXPECT_EQ(session.status().last_reward, 0.5);
+  session.set_mode(Mode::run);
+  const std::uint64_t rewards = session.status().rewards;
+  const std::size_t acts = log.acts;
+  ASSERT_TRUE(eventually([&] { return log.acts > acts + 5; }));
+  EXPECT_EQ(session.status().rewards, rewards);
 }
 
 TEST(TrainingSession, ASensorFailureDuringARewardPausesAndRefusesIt) {
@@ -250,6 +302,22 @@ TEST(TrainingSessionModel, ModeChangesSave) {
   session.set_mode(Mode::run);
   ASSERT_TRUE(eventually([&] { return fs::exists(model); }));
   ASSERT_TRUE(eventually([&] { return load_learner(model)->stats().rewards == 2u; }));
+}
+
+TEST(TrainingSessionModel, ARobotFaultSavesWhatWasLearned) {
+  TempDir dir;
+  const fs::path model = dir / "robot.fido";
+  RobotLog log;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), saving_to(model, 0));
+  wait_for_an_action(session);
+  session.reward(0.5);
+  session.reward(-0.5);
+  session.reward(0.5);
+  EXPECT_FALSE(fs::exists(model));  // no autosave, no mode change yet
+  log.fail_at_act = log.acts + 1;
+  ASSERT_TRUE(eventually([&] { return session.status().fault.has_value(); }));
+  ASSERT_TRUE(eventually([&] { return fs::exists(model); }));
+  ASSERT_TRUE(eventually([&] { return load_learner(model)->stats().rewards == 3u; }));
 }
 
 TEST(TrainingSessionModel, SaveAndLoadNeedAModelFile) {

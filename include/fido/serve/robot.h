@@ -2,24 +2,48 @@
 // Real drivers implement this interface; SimRobot (sim_robot.h) is the built-in simulator.
 //
 // A session calls a Robot from one thread only. Any method but stop() may throw; the session then
-// stops the robot, pauses and reports the exception's message.
+// stops the robot, pauses, saves the model and reports the exception's message as the fault. A
+// robot that can recover (a link to reopen) does so in reconnect(), which the session calls when
+// the person resumes training.
 #pragma once
 
 #include <cstddef>
 #include <optional>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "fido/sim/geometry.h"
+#include "fido/sim/task.h"
+
 namespace fido::serve {
+
+// A robot failed: it broke the protocol, did not answer in time, or its link closed. The message
+// says why, quoting what the robot sent.
+class RobotFault : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// One sensor or actuator as the page shows it.
+struct RobotChannel {
+  std::string name;
+  double min = -1.0, max = 1.0;  // a sensor's raw range; an actuator's box
+  double stop = 0.0;             // actuators: what it outputs when stopped
+};
 
 struct RobotSpec {
   std::string name;                            // shown to the user, e.g. "sim"
+  std::string transport = "sim";               // "sim", "exec", "serial" or "tcp"
   std::size_t sensor_dims = 0;                 // sense() returns this many values
   std::vector<double> action_min, action_max;  // act() takes actions in this box
   std::vector<double> stop_action;             // what stop() outputs (inside the box or not)
   bool has_taskmaster = false;                 // taskmaster_reward() gives rewards
+  // Names and ranges, one per sensor (sensor_dims) and per actuator (action_min.size()).
+  std::vector<RobotChannel> sensors, actuators;
+  std::optional<long> watchdog_ms;  // the robot's own dead-man timeout, when it declares one
 };
 
 class Robot {
@@ -37,8 +61,31 @@ class Robot {
   // The taskmaster's reward for the last act(), for robots that have one (the simulator's tasks);
   // nullopt otherwise.
   virtual std::optional<double> taskmaster_reward() const { return std::nullopt; }
+  // A reward the robot itself gave for the last act() (a button or bumper on it), taken once:
+  // a second call returns nullopt. nullopt by default.
+  virtual std::optional<double> take_reward() { return std::nullopt; }
+  // The raw sensor readings behind the last sense(), in spec().sensors' ranges, when sense()
+  // transforms them (normalises); empty when sense() returns them as they are (the default).
+  virtual std::vector<double> readings() const { return {}; }
   // Restarts the robot's task or world, for a session reset. Does nothing by default.
   virtual void restart() {}
+  // After a fault, makes the robot usable again (reopens its link). Throws when it cannot; does
+  // nothing by default.
+  virtual void reconnect() {}
+
+  // The simulated world to draw, or nullptr for a robot without one (the default).
+  virtual const sim::World* scene() const { return nullptr; }
+  // The simulator's task ("drive"); empty for a robot that is not simulated.
+  virtual std::string scene_name() const { return {}; }
+  // The region of scene() worth showing.
+  virtual sim::SceneView scene_view() const { return {}; }
+  // Moves a world object ("target") to `position`; false when there is no such object (the
+  // default). Throws std::invalid_argument for a non-finite position.
+  virtual bool move_object(std::string_view object, sim::Vec2 position) {
+    (void)object;
+    (void)position;
+    return false;
+  }
 };
 
 }  // namespace fido::serve

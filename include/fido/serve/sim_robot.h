@@ -1,6 +1,6 @@
-// The built-in simulated robot: one of the benchmark tasks (sim/benchmark_tasks.h) behind the Robot
-// interface, with its taskmaster's reward and its world for the training page. The target (and
-// the beacon, which marks it) can be moved while the robot runs.
+// The built-in simulated robot: one of the benchmark tasks (sim/task.h) behind the Robot interface,
+// with its taskmaster's reward and, for a task that has one, its world for the training page. The
+// target (and the beacon, which marks it) can be moved while the robot runs.
 #pragma once
 
 #include <cstdint>
@@ -33,12 +33,14 @@ class SimRobot final : public Robot {
   void restart() override;
 
   const std::string& task_name() const { return spec_task_; }
-  // The world now, with the beacon placed on the target in the tasks that have one (the robot's
-  // bearing sensor reads it).
-  const sim::World& world() const { return world_; }
+  // The task's world now, with the beacon placed on the target in the tasks that have one (the
+  // robot's bearing sensor reads it); nullptr for a task without a world to draw.
+  const sim::World* scene() const override;
+  std::string scene_name() const override { return spec_task_; }
+  sim::SceneView scene_view() const override { return task_->scene_view(); }
   // Moves "target" or "beacon" (the same point here) to `position`. Returns false when this task
   // has no such object. Throws std::invalid_argument for a non-finite position.
-  bool move_object(std::string_view object, sim::Vec2 position);
+  bool move_object(std::string_view object, sim::Vec2 position) override;
 
  private:
   void refresh_world();
@@ -48,6 +50,7 @@ class SimRobot final : public Robot {
   std::string spec_task_;
   std::uint64_t seed_;
   sim::World world_;
+  bool has_scene_ = false;
   std::optional<double> last_reward_;
 };
 

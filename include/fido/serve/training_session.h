@@ -66,9 +66,17 @@ struct SessionStatus {
   bool autoreward = false;
   std::optional<double> last_reward;
   std::string robot;
+  std::string transport;            // "sim", "exec", "serial" or "tcp"
   std::optional<std::string> task;  // the simulator's task
   std::vector<double> state, action;
-  std::optional<std::string> fault;       // the robot failure that paused it
+  // The robot's sensors and actuators by name, with the raw readings behind `state` and what the
+  // actuators output now (the stop values while stopped); empty before the first.
+  std::vector<RobotChannel> sensors, actuators;
+  std::vector<double> readings, outputs;
+  std::optional<long> watchdog_ms;
+  // The robot failure that paused it; while the session reconnects after one, what went wrong
+  // with the last try.
+  std::optional<std::string> fault;
   std::optional<std::string> save_error;  // the last failed save
   std::optional<std::string> model;
   std::optional<std::uint64_t> saved_rewards;  // `rewards` at the last successful save
@@ -100,7 +108,10 @@ class TrainingSession {
   // std::runtime_error when the session has shut down or the learner thread does not answer
   // within the timeout.
   SessionStatus reward(double reward);       // train mode, after a first action; r in [-1, 1]
-  SessionStatus set_mode(Mode mode);         // saves the model when config.model is set
+  // Saves the model when config.model is set. After a robot fault, train or run first reconnects
+  // the robot (Robot::reconnect); the session stays paused with the fault shown until that
+  // succeeds, and retries after 0.5 s, doubling to 8 s.
+  SessionStatus set_mode(Mode mode);
   SessionStatus save();                      // refused without config.model; waits for the file
   // Refused without config.model or a good file that fits the robot; the file's kind runs after.
   SessionStatus load();

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include "fido/learner.h"
@@ -52,6 +53,8 @@ class FlashTask final : public Task {
   double light() const { return world_.ambient_light; }
   void set_light(double intensity);
   const World& world() const { return world_; }
+  const World* scene() const override { return &world_; }
+  SceneView scene_view() const override { return {{0.0, 0.0}, 200.0, true}; }
 
  private:
   TaskSpec spec_;
@@ -80,6 +83,8 @@ class FloatTask final : public Task {
   void move_target(Vec2 target);
   double distance() const;
   const World& world() const { return world_; }
+  const World* scene() const override { return &world_; }
+  bool move_object(std::string_view object, Vec2 position) override;
 
  private:
   void start_trial();
@@ -111,6 +116,8 @@ class DriveTask final : public Task {
   void move_target(Vec2 target);
   double distance() const;
   const World& world() const { return world_; }
+  const World* scene() const override { return &world_; }
+  bool move_object(std::string_view object, Vec2 position) override;
 
   struct Placement {
     Pose robot;
@@ -152,6 +159,9 @@ class LineTask final : public Task {
   // Starts a trial with the robot placed by hand (the window starts empty).
   void place(const Pose& robot);
   const World& world() const { return world_; }
+  const World* scene() const override { return &world_; }
+  // The line is the x-axis and the robot drives along it: follow the robot in x.
+  SceneView scene_view() const override { return {{world_.robot.position.x, 0.0}, 400.0, false}; }
 
   // The trial-end test's memory: the last kWindow steps, band 60 px, mean progress 10 px/step.
   using Window = TrialWindow;

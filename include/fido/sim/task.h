@@ -25,8 +25,18 @@
 #include <vector>
 
 #include "fido/learner.h"
+#include "fido/sim/geometry.h"
 
 namespace fido::sim {
+
+struct World;
+
+// The part of a task's world worth showing a person (the training page), in world px.
+struct SceneView {
+  Vec2 centre{};
+  double radius = 800.0;
+  bool shows_light = false;  // the ambient light is part of the task (flash)
+};
 
 // Where the paper reports a task (its Tables 3-5 for the hardware tasks), for the benchmark's
 // tables. Empty table: the paper has no row for it (the simulated tasks, whose Table 1 and 2 the
@@ -72,6 +82,19 @@ class Task {
   // seed and cap, until it is solved or the cap is reached; those rewards are not counted. nullptr
   // (the default): the learner starts fresh.
   virtual std::unique_ptr<Task> pretraining_task() const { return nullptr; }
+
+  // For a viewer: the world now, or nullptr for a task without one to draw (the default).
+  virtual const World* scene() const { return nullptr; }
+  // The region of scene() worth showing now.
+  virtual SceneView scene_view() const { return {}; }
+  // Moves the object a person may drag ("target"; "beacon" names it too where the beacon marks
+  // the target), mid-trial. Returns false when the task has no such object (the default). Throws
+  // std::invalid_argument for a non-finite position.
+  virtual bool move_object(std::string_view object, Vec2 position) {
+    (void)object;
+    (void)position;
+    return false;
+  }
 };
 
 // The benchmark's suites, in order: "simulated" (docs/benchmark.md's five tasks) and "hardware"

@@ -1,0 +1,64 @@
+// A byte stream to a robot, read and written a line at a time with deadlines: the transports of
+// docs/robot-protocol.md ("exec:", "serial:", "tcp:") open one, and ProtocolRobot speaks the
+// protocol over it. Every failure (a timeout, the other end closing, an over-long line, an I/O
+// error) throws fido::serve::RobotFault with a message a person can act on.
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "fido/serve/protocol_robot.h"
+
+namespace fido::serve {
+
+// read_line() ran out of time: the robot is silent or slow (a fault the caller words).
+class RobotTimeout : public RobotFault {
+ public:
+  using RobotFault::RobotFault;
+};
+
+class RobotLink {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  virtual ~RobotLink();
+  RobotLink(const RobotLink&) = delete;
+  RobotLink& operator=(const RobotLink&) = delete;
+
+  // Writes `line` and a newline by `deadline`.
+  void write_line(std::string_view line, Clock::time_point deadline);
+  // The next line, without its newline (and a '\r' before it), read by `deadline`. Lines longer
+  // than protocol::kMaxLineBytes are a fault.
+  std::string read_line(Clock::time_point deadline);
+  // Whether bytes the robot sent are waiting unread: a line Fido did not ask for.
+  bool has_unread();
+  // Ends the link: an exec: program is told to stop and reaped (stdin closed, then SIGTERM, then
+  // SIGKILL, each after a bounded wait). Idempotent; never throws.
+  virtual void close() noexcept;
+  // Why the other end went away, for a fault's message ("the robot program exited with status
+  // 3"); by default "the robot closed the link".
+  virtual std::string why_closed();
+
+ protected:
+  // Takes the descriptors (the same one for both ways on a serial port or a socket).
+  RobotLink(int read_fd, int write_fd);
+  void close_descriptors() noexcept;
+
+  int read_fd_ = -1;
+  int write_fd_ = -1;
+
+ private:
+  std::string buffer_;  // bytes read past the last line
+};
+
+// Opens the link `address` names: starts the program, opens and configures the serial port or
+// connects the socket, within `timeout`. Throws RobotFault naming the address when it cannot.
+// `log` receives each line an exec: program writes to its stderr.
+std::unique_ptr<RobotLink> open_robot_link(const RobotAddress& address,
+                                           std::chrono::milliseconds timeout,
+                                           const std::function<void(std::string_view)>& log);
+
+}  // namespace fido::serve
