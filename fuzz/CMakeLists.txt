@@ -53,6 +53,7 @@ fido_fuzz_target(kernel_q_learner_model kernel_q_learner_model.cpp)
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 fido_fuzz_target(http_request http_request.cpp fido::serve Boost::headers nlohmann_json::nlohmann_json)
+fido_fuzz_target(robot_line robot_line.cpp fido::serve)
 
 # Writes the seed corpora of the model targets (fuzz/corpus/); not a fuzz target.
 add_executable(make_seeds make_seeds.cpp)

@@ -264,12 +264,14 @@ std::unique_ptr<RobotLink> open_serial(const RobotAddress& address) {
     ::close(fd);
     throw RobotFault(address.device + " is not a serial port: " + errno_text(error));
   }
-  // Raw bytes, 8N1, no flow control, no modem control lines, reads that never wait.
+  // Raw bytes, 8N1, no flow control, no modem control lines. VMIN 1 with O_NONBLOCK: a read
+  // without data fails with EAGAIN, so that a read of 0 bytes means the port hung up (with VMIN 0
+  // it would mean either).
   cfmakeraw(&tty);
   tty.c_cflag |= CLOCAL | CREAD;
   tty.c_cflag &= ~(CSTOPB | PARENB | CRTSCTS);
   tty.c_iflag &= ~(IXON | IXOFF | IXANY);
-  tty.c_cc[VMIN] = 0;
+  tty.c_cc[VMIN] = 1;
   tty.c_cc[VTIME] = 0;
   const speed_t speed = baud_constant(address.baud);
   cfsetispeed(&tty, speed);

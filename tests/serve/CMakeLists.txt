@@ -1,4 +1,10 @@
 # Tests of the training app (src/serve): the session, the HTTP API, the program, and a load test.
+fido_test(serve_robot_protocol_test robot_protocol_test.cpp)
+target_link_libraries(serve_robot_protocol_test PRIVATE fido::serve)
+# Real robots over the protocol's transports, against tests/robots/bad_robot.py (python3).
+fido_test(serve_protocol_robot_test protocol_robot_test.cpp)
+target_link_libraries(serve_protocol_robot_test PRIVATE fido::serve)
+target_compile_definitions(serve_protocol_robot_test PRIVATE FIDO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 fido_test(serve_training_session_test training_session_test.cpp)
 target_link_libraries(serve_training_session_test PRIVATE fido::serve)
 
@@ -12,6 +18,14 @@ target_link_libraries(serve_http_request_fuzz_regression_test PRIVATE fido::serv
                       nlohmann_json::nlohmann_json)
 target_include_directories(serve_http_request_fuzz_regression_test PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
 target_compile_definitions(serve_http_request_fuzz_regression_test PRIVATE FIDO_FUZZ_REGRESSION
+                           "FIDO_FUZZ_DIR=\"${PROJECT_SOURCE_DIR}/fuzz\"")
+
+# The robot protocol's fuzz target (fuzz/robot_line.cpp) over its seeds and past findings.
+fido_test(serve_robot_line_fuzz_regression_test robot_line_fuzz_regression_test.cpp
+          ${PROJECT_SOURCE_DIR}/fuzz/robot_line.cpp)
+target_link_libraries(serve_robot_line_fuzz_regression_test PRIVATE fido::serve)
+target_include_directories(serve_robot_line_fuzz_regression_test PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+target_compile_definitions(serve_robot_line_fuzz_regression_test PRIVATE FIDO_FUZZ_REGRESSION
                            "FIDO_FUZZ_DIR=\"${PROJECT_SOURCE_DIR}/fuzz\"")
 
 fido_test(serve_http_api_test http_api_test.cpp)
@@ -32,6 +46,24 @@ if(TARGET fido_cli)
   add_dependencies(serve_crash_safety_test fido_cli)
   target_compile_definitions(serve_crash_safety_test PRIVATE FIDO_CLI_PATH="$<TARGET_FILE:fido_cli>")
 endif()
+
+  # Real robots through the program: faults, reconnects, the robot's watchdog.
+  fido_test(serve_real_robot_program_test real_robot_program_test.cpp)
+  target_link_libraries(serve_real_robot_program_test PRIVATE nlohmann_json::nlohmann_json
+                        PkgConfig::HTTPLIB)
+  add_dependencies(serve_real_robot_program_test fido_cli)
+  target_compile_definitions(serve_real_robot_program_test PRIVATE
+                             FIDO_CLI_PATH="$<TARGET_FILE:fido_cli>" FIDO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+  # The example robots (examples/robots/) by themselves, and the line robot trained end to end
+  # through `fido serve --robot exec:` by rewards over the HTTP API.
+  add_test(NAME robots_examples_test
+           COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/robots/test_examples.py)
+  set_tests_properties(robots_examples_test PROPERTIES TIMEOUT 120)
+  add_test(NAME robots_train_line_robot_test
+           COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/robots/train_line_robot.py
+                   $<TARGET_FILE:fido_cli>)
+  set_tests_properties(robots_train_line_robot_test PROPERTIES LABELS learning TIMEOUT 300)
 
 # The load test measures latency, so it runs alone (RUN_SERIAL) and not under the sanitizers.
 add_executable(serve_load_test load_test.cpp)
