@@ -145,11 +145,26 @@
     const canReward = st.mode === 'train';
     for (const id of ['good', 'bad', 'send-reward']) $(id).disabled = !canReward;
 
+    const sim = isSim(st);
     $('fault').hidden = st.fault == null;
     $('fault-text').textContent = st.fault == null ? '' : String(st.fault);
+    $('fault-hint').textContent = sim ? 'Switch to Train or Run to clear it.'
+      : 'Switch to Train or Run to reconnect to the robot.';
 
-    $('task').textContent = st.robot + (st.task ? ' · ' + st.task : '') + (st.rate_hz ? ' · ' + st.rate_hz + ' Hz' : '') +
-      (st.learner ? ' · ' + st.learner + ' learner' : '');
+    const rest = (st.rate_hz ? ' · ' + st.rate_hz + ' Hz' : '') + (st.learner ? ' · ' + st.learner + ' learner' : '');
+    if (sim) {
+      $('task').textContent = st.robot + (st.task ? ' · ' + st.task : '') + rest;
+    } else {
+      // a real robot: its name (from its hello: untrusted, textContent only) and the transport
+      $('robot-name').textContent = String(st.robot);
+      $('robot-name').title = String(st.robot);
+      $('robot-transport').textContent = st.transport == null ? '' : String(st.transport);
+      $('task').textContent = rest.replace(/^ · /, '');
+    }
+    $('robot-id').hidden = sim;
+    document.body.classList.toggle('robot', !sim);
+    updateView();
+    if (robotView) applyRobotIo(st);
     // What the uncertainty means depends on the learner (docs/protocol.md, the status object).
     const learner = LEARNERS[st.learner] || LEARNERS.unknown;
     $('l-uncertainty').textContent = learner.uncertainty;
@@ -171,6 +186,120 @@
     charts.sample(st, prev);
   }
 
+  // ---------------------------------------------------------------- a real robot → DOM (bars)
+  // The simulator says so in `transport` (older servers only in `robot`).
+  function isSim(st) { return st.transport != null ? st.transport === 'sim' : st.robot === 'sim'; }
+
+  // A robot without a world snapshot: one bar per sensor and per actuator instead of the scene.
+  let robotView = false;
+  function updateView() {
+    const on = !!status && !world && !isSim(status) && (Array.isArray(status.sensors) || Array.isArray(status.actuators));
+    if (on === robotView) return;
+    robotView = on;
+    document.body.classList.toggle('robot-view', on);
+    $('robot-view').hidden = !on;
+    $('world').hidden = on;
+    document.querySelector('.outputs-panel').hidden = on;  // the simulator's LED, buzzer, motors
+  }
+
+  const finite = (x) => typeof x === 'number' && isFinite(x);
+  const minus = (t) => t.replace(/^-/, '−');
+  // A range label: short, exact for round numbers.
+  const num = (x) => (finite(x) ? minus(String(Number(x.toPrecision(4)))) : '?');
+  // A value: two decimals for a range of about 2, fewer for wide ranges, more for narrow ones.
+  function valueText(x, span) {
+    if (!finite(x)) return '—';
+    const digits = Math.max(0, Math.min(6, 2 - Math.floor(Math.log10(Math.max(1e-9, span) / 2))));
+    return minus(x.toFixed(digits));
+  }
+
+  function el(tag, cls, text) {
+    const e = document.createElement(tag);
+    if (cls) e.className = cls;
+    if (text != null) e.textContent = text;
+    return e;
+  }
+
+  let ioShape = '';     // the sensors' and actuators' names and ranges the bars were built for
+  let ioRows = [];      // what ioRow returns, in order: the sensors, then the actuators
+
+  function ioRow(kind, d) {
+    const name = String(d.name);
+    const lo = finite(d.min) ? d.min : 0, hi = finite(d.max) && d.max > lo ? d.max : lo + 1;
+    const span = hi - lo;
+    const pos = (v) => (Math.max(lo, Math.min(hi, v)) - lo) / span * 100 + '%';
+    const row = el('div', 'io-row io-' + kind);
+    row.dataset.name = name;
+    const head = el('div', 'io-head');
+    head.append(el('span', 'io-name', name));
+    const value = el('output', 'io-value mono', '—');
+    const bar = el('div', 'io-bar');
+    bar.setAttribute('role', 'meter');
+    bar.setAttribute('aria-label', name);
+    bar.setAttribute('aria-valuemin', String(lo));
+    bar.setAttribute('aria-valuemax', String(hi));
+    if (lo < 0 && hi > 0) {
+      const zero = el('span', 'io-zero');
+      zero.style.left = pos(0);
+      bar.append(zero);
+    }
+    const fill = el('span', 'io-fill');
+    fill.hidden = true;
+    bar.append(fill);
+    if (kind === 'actuator') {
+      head.append(el('span', 'io-stopval small', 'stop ' + num(d.stop)));
+      if (finite(d.stop)) {
+        const stop = el('span', 'io-stop');
+        stop.style.left = pos(d.stop);
+        stop.title = 'stop ' + num(d.stop);
+        if (d.stop < lo || d.stop > hi) stop.classList.add('outside');
+        bar.append(stop);
+      }
+    }
+    head.append(value);
+    row.append(head, el('span', 'io-min mono', num(d.min)), bar, el('span', 'io-max mono', num(d.max)));
+    return { row, value, fill, bar, lo, hi, span, pos, base: Math.max(lo, Math.min(hi, 0)) };
+  }
+
+  function applyRobotIo(st) {
+    const sensors = Array.isArray(st.sensors) ? st.sensors : [];
+    const actuators = Array.isArray(st.actuators) ? st.actuators : [];
+    const shape = JSON.stringify([sensors.map((d) => [d.name, d.min, d.max]), actuators.map((d) => [d.name, d.min, d.max, d.stop])]);
+    if (shape !== ioShape) {
+      ioShape = shape;
+      ioRows = [];
+      const build = (box, kind, defs) => {
+        box.replaceChildren();
+        for (const d of defs) {
+          const r = ioRow(kind, d);
+          ioRows.push(r);
+          box.append(r.row);
+        }
+      };
+      build($('sensor-bars'), 'sensor', sensors);
+      build($('actuator-bars'), 'actuator', actuators);
+    }
+    const defs = sensors.concat(actuators);
+    ioRows.forEach((r, i) => {
+      const v = defs[i] && defs[i].value;
+      const text = valueText(v, r.span);
+      if (r.value.textContent !== text) r.value.textContent = text;
+      r.row.dataset.value = finite(v) ? String(v) : '';
+      r.row.classList.toggle('out-of-range', finite(v) && (v < r.lo || v > r.hi));
+      r.fill.hidden = !finite(v);
+      if (finite(v)) {
+        const a = Math.max(r.lo, Math.min(r.hi, v));
+        r.fill.style.left = r.pos(Math.min(a, r.base));
+        r.fill.style.width = Math.abs(a - r.base) / r.span * 100 + '%';
+        r.bar.setAttribute('aria-valuenow', String(v));
+      } else {
+        r.bar.removeAttribute('aria-valuenow');
+      }
+    });
+    $('robot-watchdog').textContent = finite(st.watchdog_ms) ? 'Watchdog: the robot stops by itself after ' +
+      st.watchdog_ms + ' ms without a message.' : '';
+  }
+
   // ---------------------------------------------------------------- world → DOM (outputs)
   let worldAt = 0;           // performance.now() of the last snapshot
   let worldInterval = 100;   // smoothed time between snapshots, ms
@@ -188,6 +317,8 @@
     from = shown ? { ...shown } : null;
     settleDrops();
     $('drag-hint').hidden = !(w && (w.target || w.beacon));
+    updateView();
+    if (robotView && status) applyRobotIo(status);
     if (!w) return;
     const led = w.led;
     if (led) {
@@ -299,6 +430,7 @@
   }
 
   function draw(now) {
+    if (robotView) return;  // the canvas is hidden: the bars show the robot
     const dpr = resizeCanvas(canvas);
     const w = canvas.width / dpr, h = canvas.height / dpr;
     ctx2d.setTransform(dpr, 0, 0, dpr, 0, 0);
@@ -811,8 +943,14 @@
   async function start() {
     setConn('connecting');
     try {
-      applyStatus(await api('GET', '/api/status'));
-      try { applyWorld(await api('GET', '/api/world')); } catch (e) { if (e.code === 404) applyWorld(null); }
+      const st = await api('GET', '/api/status');
+      applyStatus(st);
+      // only the simulator has a world (a real robot's /api/world is a 404)
+      if (isSim(st)) {
+        try { applyWorld(await api('GET', '/api/world')); } catch (e) { if (e.code === 404) applyWorld(null); }
+      } else {
+        applyWorld(null);
+      }
     } catch (e) {
       if (e.code === 401) return;
     }

@@ -125,7 +125,8 @@ test('mode buttons and keys switch train / run / paused, STOP pauses', async () 
   await modeIs('run');
   await page.click('#stop');
   await modeIs('paused');
-  assert.equal(await page.textContent('#mode-badge'), 'paused');
+  // the server can answer the poll above before the page has applied its own POST's answer
+  await page.waitForFunction(() => document.getElementById('mode-badge').textContent === 'paused', null, { timeout: 3000 });
 });
 
 test('pressing "good" five times counts exactly five rewards', async () => {

@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
-# The training page's real-browser test: starts `fido serve` (the binary is $1, e.g.
-# build/src/cli/fido) on a free port with a known token and a temporary model file, waits for it
-# to answer, runs tests/browser/page.test.mjs in Debian's chromium, stops the server, and exits
-# with the test's status. Run from anywhere; screenshots go to $FIDO_ARTIFACTS
-# (default tests/browser/artifacts/).
+# The training page's real-browser tests (the fido binary is $1, e.g. build/src/cli/fido), in
+# Debian's chromium, each against `fido serve` on a free port with a known token and a temporary
+# model file:
+#   page.test.mjs   the simulator (--robot sim --task drive);
+#   robot.test.mjs  a real robot over the robot protocol (docs/robot-protocol.md):
+#                   examples/robots/line_robot.py, and tests/robots/bad_robot.py --mode silent
+#                   --after 1 (it never answers an act) for the fault banner.
+# Both run, one after the other; the exit status is non-zero when either failed. Run from
+# anywhere; screenshots go to $FIDO_ARTIFACTS (default tests/browser/artifacts/).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 if [ $# -lt 1 ]; then echo "usage: $0 path/to/fido" >&2; exit 2; fi
@@ -13,13 +17,17 @@ fido="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
 bash "$here/setup.sh"
 
 tmp="$(mktemp -d)"
-server_pid=""
-cleanup() {
-  if [ -n "$server_pid" ] && kill -0 "$server_pid" 2>/dev/null; then
-    kill -TERM "$server_pid" 2>/dev/null || true
-    for _ in $(seq 50); do kill -0 "$server_pid" 2>/dev/null || break; sleep 0.1; done
-    kill -KILL "$server_pid" 2>/dev/null || true
+pids=()
+stop_server() {
+  local pid="$1"
+  if kill -0 "$pid" 2>/dev/null; then
+    kill -TERM "$pid" 2>/dev/null || true
+    for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+    kill -KILL "$pid" 2>/dev/null || true
   fi
+}
+cleanup() {
+  for pid in "${pids[@]}"; do stop_server "$pid"; done
   rm -rf "$tmp"
 }
 trap cleanup EXIT
@@ -29,37 +37,73 @@ free_port() {
   node -e 'const s=require("net").createServer().listen(0,"127.0.0.1",()=>{console.log(s.address().port);s.close()})'
 }
 
-# A port found free can be taken before the server binds it: try a few.
-for attempt in 1 2 3; do
-  port="$(free_port)"
-  "$fido" serve --robot sim --task drive --host 127.0.0.1 --port "$port" --token "$token" \
-    --model "$tmp/drive.fido" --actions-per-reward 1 --mode train --seed 1 \
-    >"$tmp/server.log" 2>&1 &
-  server_pid=$!
-  up=""
-  for _ in $(seq 100); do
-    if ! kill -0 "$server_pid" 2>/dev/null; then break; fi
-    if FIDO_PROBE="http://127.0.0.1:$port/api/status" FIDO_TOKEN="$token" node -e '
-        fetch(process.env.FIDO_PROBE, { headers: { Authorization: "Bearer " + process.env.FIDO_TOKEN } })
-          .then((r) => process.exit(r.ok ? 0 : 1), () => process.exit(1))' 2>/dev/null; then
-      up=1; break
-    fi
-    sleep 0.1
+# start_server LOG ARGS...: `fido serve ARGS...` on a free port with the token; waits until it
+# answers, and sets $port and $server_pid. A port found free can be taken before the server binds
+# it: tries a few.
+start_server() {
+  local log="$1" attempt up=""
+  shift
+  for attempt in 1 2 3; do
+    port="$(free_port)"
+    "$fido" serve "$@" --host 127.0.0.1 --port "$port" --token "$token" >"$log" 2>&1 &
+    server_pid=$!
+    pids+=("$server_pid")
+    for _ in $(seq 150); do
+      if ! kill -0 "$server_pid" 2>/dev/null; then break; fi
+      if FIDO_PROBE="http://127.0.0.1:$port/api/status" FIDO_TOKEN="$token" node -e '
+          fetch(process.env.FIDO_PROBE, { headers: { Authorization: "Bearer " + process.env.FIDO_TOKEN } })
+            .then((r) => process.exit(r.ok ? 0 : 1), () => process.exit(1))' 2>/dev/null; then
+        up=1; break
+      fi
+      sleep 0.1
+    done
+    [ -n "$up" ] && return 0
+    echo "run.sh: the server did not come up on port $port (attempt $attempt):" >&2
+    cat "$log" >&2
+    stop_server "$server_pid"
   done
-  [ -n "$up" ] && break
-  echo "run.sh: the server did not come up on port $port (attempt $attempt):" >&2
-  cat "$tmp/server.log" >&2
-  kill -KILL "$server_pid" 2>/dev/null || true
-  server_pid=""
-done
-[ -n "$up" ] || exit 1
+  return 1
+}
 
+artifacts="${FIDO_ARTIFACTS:-$here/artifacts}"
 status=0
+
+# 1. The simulator.
+start_server "$tmp/sim.log" --robot sim --task drive \
+  --model "$tmp/drive.fido" --actions-per-reward 1 --mode train --seed 1 || exit 1
+sim_pid="$server_pid"
+sim_status=0
 FIDO_URL="http://127.0.0.1:$port" FIDO_TOKEN="$token" FIDO_MODEL="$tmp/drive.fido" \
-  FIDO_ARTIFACTS="${FIDO_ARTIFACTS:-$here/artifacts}" \
-  node --test --test-reporter=spec "$here/page.test.mjs" || status=$?
-if [ "$status" -ne 0 ]; then
-  echo "run.sh: the browser test failed; the server's log:" >&2
-  cat "$tmp/server.log" >&2
+  FIDO_ARTIFACTS="$artifacts" \
+  node --test --test-reporter=spec "$here/page.test.mjs" || sim_status=$?
+if [ "$sim_status" -ne 0 ]; then
+  echo "run.sh: the simulator's browser test failed; the server's log:" >&2
+  cat "$tmp/sim.log" >&2
+  status="$sim_status"
+fi
+stop_server "$sim_pid"
+
+# 2. A real robot over exec:, and one that stops answering (each command is run by /bin/sh -c).
+repo="$(cd "$here/../.." && pwd)"
+line_robot="$repo/examples/robots/line_robot.py"
+bad_robot="$repo/tests/robots/bad_robot.py"
+for f in "$line_robot" "$bad_robot"; do
+  [ -f "$f" ] || { echo "run.sh: $f is missing" >&2; exit 2; }
+done
+start_server "$tmp/line.log" --robot "exec:python3 $(printf %q "$line_robot") --seed 1" \
+  --robot-timeout 2000 --model "$tmp/line.fido" --actions-per-reward 1 --mode train --seed 1 || exit 1
+line_port="$port"
+start_server "$tmp/bad.log" --robot "exec:python3 $(printf %q "$bad_robot") --mode silent --after 1" \
+  --robot-timeout 2000 --model "$tmp/bad.fido" --mode paused --seed 1 || exit 1
+bad_port="$port"
+robot_status=0
+FIDO_URL="http://127.0.0.1:$line_port" FIDO_FAULT_URL="http://127.0.0.1:$bad_port" FIDO_TOKEN="$token" \
+  FIDO_ARTIFACTS="$artifacts" \
+  node --test --test-reporter=spec "$here/robot.test.mjs" || robot_status=$?
+if [ "$robot_status" -ne 0 ]; then
+  echo "run.sh: the real robot's browser test failed; the servers' logs:" >&2
+  echo "--- line_robot.py" >&2; cat "$tmp/line.log" >&2
+  echo "--- bad_robot.py --mode silent" >&2; cat "$tmp/bad.log" >&2
+  [ "$status" -ne 0 ] || status="$robot_status"
 fi
 exit "$status"
