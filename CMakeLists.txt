@@ -210,6 +210,7 @@ if(FIDO_BUILD_TOOLS)
     find_package(Boost 1.74 REQUIRED)
     add_library(fido_serve
       src/serve/api_request.cpp
+      src/serve/command_queue.cpp
       src/serve/http_server.cpp
       src/serve/learner_kind.cpp
       src/serve/model_saver.cpp
@@ -218,6 +219,7 @@ if(FIDO_BUILD_TOOLS)
       src/serve/robot_protocol.cpp
       src/serve/sim_robot.cpp
       src/serve/status_json.cpp
+      src/serve/status_publisher.cpp
       src/serve/training_session.cpp
       ${fido_web_cpp}
     )

@@ -13,7 +13,9 @@
 
 #include "fido/errors.h"
 #include "learner_kind.h"
+#include "command_queue.h"
 #include "model_saver.h"
+#include "status_publisher.h"
 #include "status_json.h"
 
 namespace fido::serve {
@@ -48,7 +50,7 @@ void SessionConfig::validate() const {
 namespace {
 
 // How long a caller waits for the learner thread to take a command.
-constexpr std::chrono::seconds kCommandTimeout{10};
+constexpr std::chrono::milliseconds kCommandTimeout{10000};
 constexpr std::chrono::milliseconds kFirstReconnectBackoff{500};
 constexpr std::chrono::milliseconds kMaxReconnectBackoff{8000};
 
@@ -71,37 +73,24 @@ struct TrainingSession::State {
 
   // --- Learner thread -------------------------------------------------------------------------
   void loop() {
-    auto next_tick = std::chrono::steady_clock::now();
     const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
         std::chrono::duration<double>(1.0 / config.rate_hz));
-    std::unique_lock lock(queue_mutex);
+    auto next_tick = std::chrono::steady_clock::now();
     for (;;) {
-      while (!commands.empty()) {
-        std::function<void()> command = std::move(commands.front());
-        commands.pop_front();
-        lock.unlock();
-        command();
-        lock.lock();
-      }
-      if (stopping) return;
+      const auto until = resume_mode ? std::min(next_tick, next_reconnect) : next_tick;
+      if (!queue.serve_until(until)) return;  // closed
       const auto now = std::chrono::steady_clock::now();
       if (resume_mode && now >= next_reconnect) {
-        lock.unlock();
         try_reconnect();
         publish();
-        lock.lock();
         continue;
       }
       if (now >= next_tick) {
-        lock.unlock();
         tick();
         publish();
-        lock.lock();
         next_tick += period;
         if (next_tick < now) next_tick = now + period;  // fell behind: do not burst
-        continue;
       }
-      wake.wait_until(lock, next_tick, [&] { return stopping || !commands.empty(); });
     }
   }
 
@@ -349,51 +338,31 @@ struct TrainingSession::State {
 
     std::shared_ptr<const std::string> world;
     const sim::World* scene = robot->scene();
-    if (scene && (world_changed || !published_world)) {
+    if (scene && (world_changed || !publisher.has_world())) {
       world = std::make_shared<const std::string>(
           world_to_json(*scene, robot->scene_view()).dump());
       world_changed = false;
     }
-    std::lock_guard lock(published_mutex);
-    if (world) published_world = std::move(world);
-    s.version = ++version;
-    auto doc = std::make_shared<std::string>("{\"status\":");
-    *doc += status_to_json(s).dump();
-    *doc += ",\"world\":";
-    *doc += published_world ? *published_world : std::string("null");
-    *doc += "}";
-    published_status = std::move(s);
-    published_snapshot = std::move(doc);
-    published_changed.notify_all();
+    publisher.publish(std::move(s), std::move(world));
   }
 
   // --- Queueing -------------------------------------------------------------------------------
+  // Runs `command` on the learner thread and returns the status after it.
   SessionStatus call(std::function<void()> command) {
-    auto done = std::make_shared<std::promise<void>>();
-    std::future<void> result = done->get_future();
-    {
-      std::lock_guard lock(queue_mutex);
-      if (stopping) throw std::runtime_error("the session has shut down");
-      commands.emplace_back([this, done, command = std::move(command)] {
-        try {
-          command();
+    queue.call(
+        [this, command = std::move(command)] {
+          try {
+            command();
+          } catch (...) {
+            // A refused command changed nothing, but a robot failure on the way paused the
+            // robot: readers must see that before the caller hears of the refusal.
+            publish();
+            throw;
+          }
           publish();
-          done->set_value();
-        } catch (...) {
-          // A refused command changed nothing, but a robot failure on the way paused the robot:
-          // readers must see that before the caller hears of the refusal.
-          publish();
-          done->set_exception(std::current_exception());
-        }
-      });
-    }
-    wake.notify_one();
-    if (result.wait_for(kCommandTimeout) != std::future_status::ready) {
-      throw std::runtime_error("the learner thread did not answer in time");
-    }
-    result.get();  // rethrows the command's exception
-    std::lock_guard lock(published_mutex);
-    return published_status;
+        },
+        kCommandTimeout);
+    return publisher.status();
   }
 
   SessionConfig config;
@@ -422,21 +391,9 @@ struct TrainingSession::State {
   // action, and again after a mode change, a load or a reset.
   std::vector<double> rewarded_state, rewarded_action;
 
-  // The command queue.
-  std::mutex queue_mutex;
-  std::condition_variable wake;
-  std::deque<std::function<void()>> commands;
-  bool stopping = false;
-  bool shut_down = false;
+  CommandQueue queue;
+  StatusPublisher publisher;
   std::mutex shutdown_mutex;
-
-  // What readers see.
-  mutable std::mutex published_mutex;
-  mutable std::condition_variable published_changed;
-  SessionStatus published_status;
-  std::shared_ptr<const std::string> published_snapshot;
-  std::shared_ptr<const std::string> published_world;
-  std::uint64_t version = 0;
 
   std::thread thread;
 };
@@ -491,43 +448,26 @@ SessionStatus TrainingSession::move_object(std::string_view object, sim::Vec2 po
   return state_->call([this, name, position] { state_->do_move(name, position); });
 }
 
-SessionStatus TrainingSession::status() const {
-  std::lock_guard lock(state_->published_mutex);
-  return state_->published_status;
-}
+SessionStatus TrainingSession::status() const { return state_->publisher.status(); }
 
 std::shared_ptr<const std::string> TrainingSession::snapshot_json(std::uint64_t* version) const {
-  std::lock_guard lock(state_->published_mutex);
-  if (version) *version = state_->version;
-  return state_->published_snapshot;
+  return state_->publisher.snapshot(version);
 }
 
 std::shared_ptr<const std::string> TrainingSession::world_json() const {
-  std::lock_guard lock(state_->published_mutex);
-  return state_->published_world;
+  return state_->publisher.world();
 }
 
 std::uint64_t TrainingSession::wait_for_change(std::uint64_t seen,
                                                std::chrono::milliseconds timeout) const {
-  std::unique_lock lock(state_->published_mutex);
-  state_->published_changed.wait_for(lock, timeout, [&] {
-    return state_->version != seen || state_->shut_down;
-  });
-  return state_->version;
+  return state_->publisher.wait_for_change(seen, timeout);
 }
 
 void TrainingSession::shutdown() {
   State& s = *state_;
   std::lock_guard once(s.shutdown_mutex);
-  {
-    std::lock_guard lock(s.published_mutex);
-    if (s.shut_down) return;
-  }
-  {
-    std::lock_guard lock(s.queue_mutex);
-    s.stopping = true;
-  }
-  s.wake.notify_one();
+  if (s.publisher.is_shut_down()) return;
+  s.queue.close();
   s.thread.join();
   // Commands that raced with the stop were still run by the loop before it returned.
   s.robot->stop();
@@ -537,14 +477,9 @@ void TrainingSession::shutdown() {
     s.publish();  // the final save's outcome
     s.saver.reset();
   }
-  std::lock_guard lock(s.published_mutex);
-  s.shut_down = true;
-  s.published_changed.notify_all();
+  s.publisher.mark_shut_down();
 }
 
-bool TrainingSession::is_shut_down() const {
-  std::lock_guard lock(state_->published_mutex);
-  return state_->shut_down;
-}
+bool TrainingSession::is_shut_down() const { return state_->publisher.is_shut_down(); }
 
 }  // namespace fido::serve
