@@ -11,5 +11,7 @@ t0=$SECONDS
 cmake -S . -B build-float -DCMAKE_BUILD_TYPE=Release -DFIDO_SCALAR=float \
       -DFIDO_BUILD_BENCHMARKS=OFF -DFIDO_BUILD_EXAMPLES=OFF >/dev/null
 cmake --build build-float -j "$jobs"
-ctest --test-dir build-float --output-on-failure -j "$jobs" -LE install
+# The browser and load tests exercise the HTTP server and the page, which the scalar does not
+# touch; the default build ran them.
+ctest --test-dir build-float --output-on-failure -j "$jobs" -LE 'install|browser|load'
 echo "ci-float: $((SECONDS - t0)) s"

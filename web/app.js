@@ -190,10 +190,13 @@
   // The simulator says so in `transport` (older servers only in `robot`).
   function isSim(st) { return st.transport != null ? st.transport === 'sim' : st.robot === 'sim'; }
 
-  // A robot without a world snapshot: one bar per sensor and per actuator instead of the scene.
+  // A robot without a world snapshot (a real robot, or a simulated task with no scene to draw):
+  // one bar per sensor and per actuator instead of the scene.
   let robotView = false;
+  let worldChecked = false;  // the server said whether there is a world
   function updateView() {
-    const on = !!status && !world && !isSim(status) && (Array.isArray(status.sensors) || Array.isArray(status.actuators));
+    const on = !!status && !world && (worldChecked || !isSim(status)) &&
+      (Array.isArray(status.sensors) || Array.isArray(status.actuators));
     if (on === robotView) return;
     robotView = on;
     document.body.classList.toggle('robot-view', on);
@@ -307,6 +310,7 @@
   let from = null;           // pose at the start of the current interpolation
 
   function applyWorld(w) {
+    worldChecked = true;
     const now = performance.now();
     if (w && world && w.robot && world.robot) {
       const dt = now - worldAt;

@@ -49,13 +49,11 @@ std::string url_host(const std::string& host) {
   return host;
 }
 
+// The session's options as the command line gave them. CLI11 checked each range as it parsed;
+// SessionConfig::validate() is the one check of the whole, where the session consumes it.
 serve::SessionConfig session_config(const ServeOptions& o) {
   serve::SessionConfig c;
-  if (!(o.rate > 0.0 && o.rate <= 1000.0)) throw UsageError("--rate must be in (0, 1000]");
   c.rate_hz = o.rate;
-  if (o.actions_per_reward < 1 || o.actions_per_reward > 1000) {
-    throw UsageError("--actions-per-reward must be in [1, 1000]");
-  }
   c.actions_per_reward = o.actions_per_reward;
   c.autoreward = o.autoreward;
   if (!o.model.empty()) c.model = o.model;
@@ -68,6 +66,11 @@ serve::SessionConfig session_config(const ServeOptions& o) {
     const auto kind = serve::parse_learner_kind(o.learner);
     if (!kind) throw UsageError("--learner must be kernel or fido");
     c.learner = *kind;
+  }
+  try {
+    c.validate();
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
   }
   return c;
 }
@@ -108,7 +111,6 @@ int run_serve(const ServeOptions& options, const Environment& env) {
   const serve::SessionConfig config = session_config(options);
   serve::ServerConfig server_config;
   server_config.host = options.host;
-  if (options.port < 0 || options.port > 65535) throw UsageError("--port must be in [0, 65535]");
   server_config.port = options.port;
   server_config.token = options.token;
   if (server_config.token.empty()) {
