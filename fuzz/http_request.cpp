@@ -1,7 +1,7 @@
 // fido serve's request handling (src/serve/api_request.h) on any bytes, in-process, without
 // sockets or a session. The first byte picks what the rest is:
-//   - below 0x80: a command's body; its kind is the byte modulo 7 (reward, mode, stop, save, load,
-//     reset, move), and the rest goes to parse_command() alone;
+//   - below 0x80: a command's body; its kind is the byte modulo 8 (reward, mode, stop, save, load,
+//     reset, move, unplug), and the rest goes to parse_command() alone;
 //   - 0x80 and above: a whole HTTP request, read by the server's parser (Boost.Beast, with the
 //     server's limits), then its token, its route and, for a command, its body.
 //
@@ -9,7 +9,7 @@
 //   - nothing but std::invalid_argument (a 400) comes out of parse_command(); presented_token()
 //     and route() never throw;
 //   - a command that parses holds only what the session may be given: a finite reward, a known
-//     mode, a finite position within ±10000 px;
+//     mode, a finite position within ±10000 px, a motor in [1, 16];
 //   - a reward that parses reads back the same from the body the server would write for it.
 #include <boost/asio/buffer.hpp>
 #include <boost/beast/http.hpp>
@@ -59,6 +59,9 @@ void check_command(Command::Kind kind, std::string_view body) {
       FIDO_FUZZ_CHECK(std::isfinite(c.position.x) && std::isfinite(c.position.y));
       FIDO_FUZZ_CHECK(std::abs(c.position.x) <= 10000.0 && std::abs(c.position.y) <= 10000.0);
       break;
+    case Command::Kind::unplug:
+      FIDO_FUZZ_CHECK(c.motor >= 1 && c.motor <= 16);
+      break;
     default: FIDO_FUZZ_CHECK(body.size() <= serve::kMaxBodyBytes); break;
   }
 }
@@ -96,7 +99,7 @@ FIDO_FUZZ_TARGET(http_request) {
   if (size == 0) return 0;
   const std::string_view rest(reinterpret_cast<const char*>(data + 1), size - 1);
   if (data[0] < 0x80) {
-    fido::fuzz::check_command(static_cast<fido::serve::Command::Kind>(data[0] % 7), rest);
+    fido::fuzz::check_command(static_cast<fido::serve::Command::Kind>(data[0] % 8), rest);
   } else {
     fido::fuzz::check_request(rest);
   }

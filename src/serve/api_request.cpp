@@ -142,7 +142,7 @@ Route route(const RequestHead& head) {
   static const std::pair<std::string_view, K> kCommands[] = {
       {"/api/reward", K::reward}, {"/api/mode", K::mode},   {"/api/stop", K::stop},
       {"/api/save", K::save},     {"/api/load", K::load},   {"/api/reset", K::reset},
-      {"/api/world", K::move}};
+      {"/api/world", K::move},    {"/api/unplug", K::unplug}};
   for (const auto& [name, kind] : kCommands) {
     if (path == name) return {Route::Kind::command, nullptr, kind};
   }
@@ -176,6 +176,15 @@ Command parse_command(Command::Kind kind, std::string_view body) {
       }
       break;
     }
+    case Command::Kind::unplug: {
+      const json parsed = parse_body(body, {"motor"});
+      const json& v = parsed.at("motor");
+      if (!v.is_number_integer() || v.get<long long>() < 1 || v.get<long long>() > 16) {
+        throw std::invalid_argument("'motor' must be an integer in [1, 16]");
+      }
+      c.motor = static_cast<std::size_t>(v.get<long long>());
+      break;
+    }
     case Command::Kind::stop:
     case Command::Kind::save:
     case Command::Kind::load:
@@ -198,6 +207,7 @@ SessionStatus run_command(TrainingSession& session, const Command& command) {
     case Command::Kind::load: return session.load();
     case Command::Kind::reset: return session.reset();
     case Command::Kind::move: return session.move_object(command.object, command.position);
+    case Command::Kind::unplug: return session.unplug_motor(command.motor);
   }
   throw std::logic_error("run_command: unknown command");
 }

@@ -27,12 +27,13 @@ struct RequestHead {
 
 // A command for the session, from a POST body.
 struct Command {
-  enum class Kind { reward, mode, stop, save, load, reset, move };
+  enum class Kind { reward, mode, stop, save, load, reset, move, unplug };
   Kind kind = Kind::stop;
   double reward = 0.0;       // reward
   Mode mode = Mode::paused;  // mode
   std::string object;        // move
   sim::Vec2 position{};      // move, in world px
+  std::size_t motor = 0;     // unplug: 1-based
 };
 
 // What a request names, before its token is checked.

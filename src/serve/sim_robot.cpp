@@ -56,6 +56,12 @@ bool SimRobot::move_object(std::string_view object, sim::Vec2 position) {
   return true;
 }
 
+bool SimRobot::unplug_motor(std::size_t motor) {
+  if (!task_->unplug_motor(motor)) return false;
+  refresh_world();
+  return true;
+}
+
 void SimRobot::refresh_world() {
   const sim::World* scene = task_->scene();
   has_scene_ = scene != nullptr;

@@ -75,6 +75,7 @@ json world_to_json(const sim::World& world, const sim::SceneView& view) {
       {"target", nullptr},
       {"beacon", nullptr},
       {"line", nullptr},
+      {"ball", nullptr},
       {"light", nullptr},
       {"led", {{"r", world.outputs.led.r}, {"g", world.outputs.led.g}, {"b", world.outputs.led.b}}},
       {"buzzer", {{"tone_hz", world.outputs.buzzer.tone_hz}, {"volume", world.outputs.buzzer.volume}}},
@@ -93,6 +94,21 @@ json world_to_json(const sim::World& world, const sim::SceneView& view) {
     w["line"] = std::move(l);
   }
   if (view.shows_light) w["light"] = world.ambient_light;
+  if (world.ball.present) {
+    json b = point(world.ball.position);
+    b["radius"] = world.ball.radius;
+    w["ball"] = std::move(b);
+  }
+  json wheels = json::array();
+  for (std::size_t i = 0; i < view.wheel_angles.size(); ++i) {
+    wheels.push_back({{"angle", view.wheel_angles[i]},
+                      {"plugged", i < view.wheels_plugged.size() && view.wheels_plugged[i]}});
+  }
+  w["wheels"] = std::move(wheels);
+  json plugged = json::array();
+  for (bool p : view.wheels_plugged) plugged.push_back(p);
+  w["plugged"] = std::move(plugged);
+  w["draggable"] = view.draggable;
   return w;
 }
 

@@ -292,6 +292,17 @@ struct TrainingSession::State {
     world_changed = true;
   }
 
+  void do_unplug(std::size_t motor) {
+    const std::size_t motors = robot->spec().action_min.size();
+    if (motor < 1 || motor > motors) {
+      throw std::invalid_argument("motor must be in [1, " + std::to_string(motors) + "]");
+    }
+    if (!robot->unplug_motor(motor - 1)) {
+      throw CommandRefused("this robot has no motor to unplug");
+    }
+    world_changed = true;
+  }
+
   // --- Publishing -----------------------------------------------------------------------------
   // Builds the status and the JSON documents; called on the learner thread after every change.
   void publish() {
@@ -446,6 +457,10 @@ SessionStatus TrainingSession::reset() {
 SessionStatus TrainingSession::move_object(std::string_view object, sim::Vec2 position) {
   std::string name(object);
   return state_->call([this, name, position] { state_->do_move(name, position); });
+}
+
+SessionStatus TrainingSession::unplug_motor(std::size_t motor) {
+  return state_->call([this, motor] { state_->do_unplug(motor); });
 }
 
 SessionStatus TrainingSession::status() const { return state_->publisher.status(); }

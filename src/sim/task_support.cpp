@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "fido/sim/kinematics.h"
+
 namespace fido::sim::detail {
 
 TaskSpec make_spec(std::string name, std::size_t state_dims, std::vector<double> action_min,
@@ -55,6 +57,30 @@ void move_target(World& world, Vec2 position, const std::string& task) {
 
 double target_distance(const World& world) {
   return norm(world.target.position - world.robot.position);
+}
+
+std::vector<bool> plugged(const Motors& motors) {
+  std::vector<bool> out(motors.count());
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = motors.plugged(i);
+  return out;
+}
+
+SceneView kiwi_view(const World& world, const Motors& motors, double radius,
+                    std::vector<std::string> draggable) {
+  SceneView view;
+  view.centre = world.robot.position;
+  view.radius = radius;
+  view.wheel_angles.assign(kKiwiWheelAngles.begin(), kKiwiWheelAngles.end());
+  view.wheels_plugged = plugged(motors);
+  view.draggable = std::move(draggable);
+  return view;
+}
+
+void move_ball(World& world, Vec2 position, const std::string& task) {
+  if (!std::isfinite(position.x) || !std::isfinite(position.y)) {
+    throw std::invalid_argument(task + " move_ball: the position is not finite");
+  }
+  world.ball.position = position;
 }
 
 }  // namespace fido::sim::detail

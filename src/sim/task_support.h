@@ -11,6 +11,7 @@
 
 #include "fido/rng.h"
 #include "fido/sim/geometry.h"
+#include "fido/sim/motors.h"
 #include "fido/sim/task.h"
 #include "fido/sim/world.h"
 
@@ -63,5 +64,14 @@ inline std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t stream) {
 void move_target(World& world, Vec2 position, const std::string& task);
 // The robot's distance to the target.
 double target_distance(const World& world);
+
+// Which of `motors` are plugged in, for SceneView::wheels_plugged.
+std::vector<bool> plugged(const Motors& motors);
+// A view of `radius` px around the robot, with the kiwi body's wheels and what may be dragged.
+SceneView kiwi_view(const World& world, const Motors& motors, double radius,
+                    std::vector<std::string> draggable);
+// Moves world.ball to `position` mid-trial. Throws std::invalid_argument naming `task` for a
+// non-finite position, leaving the world unchanged.
+void move_ball(World& world, Vec2 position, const std::string& task);
 
 }  // namespace fido::sim::detail

@@ -196,3 +196,41 @@ bool DriveToPointTask::solved(const Learner& learner) const {
 }
 
 }  // namespace fido::sim
+
+namespace fido::sim {
+
+// --- What the training page shows ---------------------------------------------------------------
+
+SceneView StayStillTask::scene_view() const {
+  SceneView view;
+  view.centre = robot_.world().robot.position;
+  view.radius = 300.0;
+  view.wheels_plugged = detail::plugged(robot_.motors());
+  return view;
+}
+
+bool StayStillTask::unplug_motor(std::size_t motor) {
+  robot_.motors().unplug(motor);
+  return true;
+}
+
+SceneView DriveToPointTask::scene_view() const {
+  SceneView view;
+  view.radius = 800.0;  // targets lie within 750 px
+  view.wheels_plugged = detail::plugged(robot_.motors());
+  view.draggable = {"target"};
+  return view;
+}
+
+bool DriveToPointTask::move_object(std::string_view object, Vec2 position) {
+  if (object != "target" && object != "beacon") return false;
+  detail::move_target(robot_.world(), position, spec_.name);
+  return true;
+}
+
+bool DriveToPointTask::unplug_motor(std::size_t motor) {
+  robot_.motors().unplug(motor);
+  return true;
+}
+
+}  // namespace fido::sim

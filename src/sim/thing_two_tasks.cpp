@@ -313,3 +313,44 @@ bool FetchTask::solved(const Learner& learner) const {
 }
 
 }  // namespace fido::sim
+
+namespace fido::sim {
+
+// --- What the training page shows ---------------------------------------------------------------
+
+SceneView DriveStraightTask::scene_view() const {
+  return detail::kiwi_view(robot_.world(), robot_.motors(), 500.0, {});
+}
+
+bool DriveStraightTask::unplug_motor(std::size_t motor) {
+  robot_.motors().unplug(motor);
+  return true;
+}
+
+SceneView LineFollowingTask::scene_view() const {
+  SceneView view = detail::kiwi_view(robot_.world(), robot_.motors(), 250.0, {});
+  view.centre.y = 0.0;  // follow the robot along the line (the x axis)
+  return view;
+}
+
+bool LineFollowingTask::unplug_motor(std::size_t motor) {
+  robot_.motors().unplug(motor);
+  return true;
+}
+
+SceneView FetchTask::scene_view() const {
+  return detail::kiwi_view(robot_.world(), robot_.motors(), 300.0, {"ball"});
+}
+
+bool FetchTask::move_object(std::string_view object, Vec2 position) {
+  if (object != "ball") return false;
+  detail::move_ball(robot_.world(), position, spec_.name);
+  return true;
+}
+
+bool FetchTask::unplug_motor(std::size_t motor) {
+  robot_.motors().unplug(motor);
+  return true;
+}
+
+}  // namespace fido::sim

@@ -54,6 +54,18 @@ TEST(ApiRequest, BodiesBecomeCommandsOrA400Message) {
   EXPECT_THROW(parse_command(Command::Kind::move, R"({"object": "target", "x": 10001, "y": 0})"),
                std::invalid_argument);
   EXPECT_THROW(parse_command(Command::Kind::reset, std::string(4097, ' ')), std::invalid_argument);
+  EXPECT_EQ(parse_command(Command::Kind::unplug, R"({"motor": 2})").motor, 2u);
+  for (const char* body : {R"({"motor": 0})", R"({"motor": 17})", R"({"motor": 1.5})",
+                           R"({"motor": "2"})", "{}"}) {
+    EXPECT_THROW(parse_command(Command::Kind::unplug, body), std::invalid_argument) << body;
+  }
+}
+
+TEST(ApiRequest, UnplugIsACommandRoute) {
+  const Route r = route({"POST", "/api/unplug", "", ""});
+  EXPECT_EQ(r.kind, Route::Kind::command);
+  EXPECT_EQ(r.command, Command::Kind::unplug);
+  EXPECT_EQ(route({"GET", "/api/unplug", "", ""}).kind, Route::Kind::not_found);
 }
 
 TEST(ApiRequest, StopAndPausingAreStops) {

@@ -219,7 +219,9 @@ TEST_P(ProtocolRobotTest, EveryBadAnswerIsAFaultThatSaysWhyAndStopsTheRobot) {
     EXPECT_NE(fault.find(c.message), std::string::npos) << fault;
     // Never past the timeout (and what it takes to stop and close the program).
     EXPECT_LT(took.count(), kAnswerTimeout.count() + 1500) << fault;
-    if (c.stop_reaches_it) EXPECT_TRUE(eventually_logged("stop", 1)) << fault;
+    if (c.stop_reaches_it) {
+      EXPECT_TRUE(eventually_logged("stop", 1)) << fault;
+    }
     // Until a reconnect, the robot stays faulted.
     EXPECT_THROW(r.act(std::vector<double>{0.0, 0.0}), RobotFault);
     EXPECT_THROW(r.sense(), RobotFault);
@@ -277,7 +279,7 @@ TEST_P(ProtocolRobotTest, ARobotThatGoesAwayIsAFault) {
 
 INSTANTIATE_TEST_SUITE_P(Transports, ProtocolRobotTest,
                          ::testing::Values(Transport::exec, Transport::tcp, Transport::pty),
-                         [](const auto& info) { return name_of(info.param); });
+                         [](const auto& param) { return name_of(param.param); });
 
 TEST(ProtocolRobotExec, TheProgramsStderrGoesToTheLogWithAPrefix) {
   std::vector<std::string> lines;

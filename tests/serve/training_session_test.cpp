@@ -621,6 +621,35 @@ TEST(TrainingSessionSim, OtherRobotsHaveNoWorld) {
   EXPECT_THROW(session.move_object("target", {1.0, 1.0}), CommandRefused);
 }
 
+TEST(TrainingSessionSim, AMotorCanBeUnpluggedByHandAndAResetPlugsItBack) {
+  TrainingSession session(std::make_unique<SimRobot>("fetch", 1), frozen(Mode::paused));
+  EXPECT_NE(session.world_json()->find("\"plugged\":[true,true,true]"), std::string::npos);
+  EXPECT_NE(session.world_json()->find("\"draggable\":[\"ball\"]"), std::string::npos);
+  session.unplug_motor(2);  // 1-based: the second wheel
+  EXPECT_NE(session.world_json()->find("\"plugged\":[true,false,true]"), std::string::npos)
+      << *session.world_json();
+  EXPECT_NE(session.world_json()->find("{\"angle\":0.0,\"plugged\":true}"), std::string::npos);
+  EXPECT_THROW(session.unplug_motor(0), std::invalid_argument);
+  EXPECT_THROW(session.unplug_motor(4), std::invalid_argument);
+  session.move_object("ball", {40.0, 90.0});
+  EXPECT_NE(session.world_json()->find("\"ball\":{\"radius\":20.0,\"x\":40.0,\"y\":90.0}"),
+            std::string::npos)
+      << *session.world_json();
+  session.reset();
+  EXPECT_NE(session.world_json()->find("\"plugged\":[true,true,true]"), std::string::npos);
+}
+
+TEST(TrainingSessionSim, RobotsWithoutMotorsToUnplugRefuse) {
+  TrainingSession drive(std::make_unique<SimRobot>("drive", 1), frozen(Mode::paused));
+  EXPECT_THROW(drive.unplug_motor(1), CommandRefused);
+  TrainingSession arm(std::make_unique<SimRobot>("draw-square", 1), frozen(Mode::paused));
+  EXPECT_EQ(arm.world_json(), nullptr);  // the arm has no world to draw: the page shows bars
+  EXPECT_THROW(arm.unplug_motor(1), CommandRefused);
+  RobotLog log;
+  TrainingSession real(std::make_unique<ScriptedRobot>(log), frozen(Mode::paused));
+  EXPECT_THROW(real.unplug_motor(1), CommandRefused);
+}
+
 TEST(TrainingSessionSim, UnknownTasksAreRefused) {
   EXPECT_THROW(SimRobot("juggle", 1), std::invalid_argument);
 }

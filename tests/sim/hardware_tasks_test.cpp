@@ -434,5 +434,67 @@ TEST(PingPong, PerfectPolicySolvesAndUselessOnesDoNot) {
   EXPECT_FALSE(task.solved(constant({0.0, 1.0})));  // the elbow alone
 }
 
+// --- what the training page shows ------------------------------------------------------------
+
+TEST(HardwareTaskScenes, ThingOneAndTwoShowTheirWorldThingThreeHasNone) {
+  for (const char* name : {"stay-still", "drive-to-point", "drive-straight", "line-following",
+                           "limping-line-following", "fetch"}) {
+    SCOPED_TRACE(name);
+    auto task = make_task(name);
+    task->reset(3);
+    ASSERT_NE(task->scene(), nullptr);
+    const SceneView view = task->scene_view();
+    EXPECT_GT(view.radius, 0.0);
+    EXPECT_EQ(view.wheels_plugged.size(), task->spec().action_min.size());
+    const bool kiwi = task->spec().action_min.size() == 3;
+    EXPECT_EQ(view.wheel_angles.size(), kiwi ? 3u : 0u);
+  }
+  for (const char* name : {"draw-square", "ping-pong"}) {
+    auto task = make_task(name);
+    EXPECT_EQ(task->scene(), nullptr) << name;
+    EXPECT_FALSE(task->unplug_motor(0)) << name;
+  }
+  // The limping robot starts with wheel 1 unplugged; the healthy one with every wheel.
+  auto limping = make_task("limping-line-following");
+  limping->reset(3);
+  EXPECT_EQ(limping->scene_view().wheels_plugged, (std::vector<bool>{true, false, true}));
+}
+
+TEST(HardwareTaskScenes, TheTargetAndTheBallCanBeDraggedAndNothingElse) {
+  auto point = make_task("drive-to-point");
+  point->reset(3);
+  EXPECT_EQ(point->scene_view().draggable, (std::vector<std::string>{"target"}));
+  ASSERT_TRUE(point->move_object("target", {250.0, -100.0}));
+  EXPECT_EQ(point->scene()->target.position.x, 250.0);
+  EXPECT_FALSE(point->move_object("ball", {0.0, 0.0}));
+  EXPECT_THROW(point->move_object("target", {NAN, 0.0}), std::invalid_argument);
+
+  FetchTask fetch;
+  fetch.reset(3);
+  EXPECT_EQ(fetch.scene_view().draggable, (std::vector<std::string>{"ball"}));
+  ASSERT_TRUE(fetch.move_object("ball", {60.0, 70.0}));
+  EXPECT_EQ(fetch.scene()->ball.position.y, 70.0);
+  EXPECT_NEAR(fetch.distance(), norm(Vec2{60.0, 70.0} - fetch.robot().zx_pose().position), 1e-9);
+  EXPECT_FALSE(fetch.move_object("target", {0.0, 0.0}));
+
+  auto line = make_task("line-following");
+  line->reset(3);
+  EXPECT_TRUE(line->scene_view().draggable.empty());  // the taskmaster's line is the x axis
+  EXPECT_FALSE(line->move_object("line", {0.0, 10.0}));
+}
+
+TEST(HardwareTaskScenes, AnUnpluggedWheelDrivesNothingUntilTheNextReset) {
+  DriveStraightTask task;
+  task.reset(3);
+  for (std::size_t wheel = 0; wheel < 3; ++wheel) ASSERT_TRUE(task.unplug_motor(wheel));
+  EXPECT_EQ(task.scene_view().wheels_plugged, (std::vector<bool>{false, false, false}));
+  const Pose before = task.robot().world().robot;
+  for (int i = 0; i < 5; ++i) task.step(std::vector<double>{1.0, -1.0, 1.0});
+  EXPECT_EQ(norm(task.robot().world().robot.position - before.position), 0.0);
+  EXPECT_THROW(task.unplug_motor(3), std::out_of_range);
+  task.reset(3);
+  EXPECT_EQ(task.scene_view().wheels_plugged, (std::vector<bool>{true, true, true}));
+}
+
 }  // namespace
 }  // namespace fido::sim

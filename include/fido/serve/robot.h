@@ -86,6 +86,12 @@ class Robot {
     (void)position;
     return false;
   }
+  // Unplugs motor `motor` (0-based): its command is ignored until restart(). False when the robot
+  // cannot (the default); throws std::out_of_range for a motor it lacks.
+  virtual bool unplug_motor(std::size_t motor) {
+    (void)motor;
+    return false;
+  }
 };
 
 }  // namespace fido::serve

@@ -41,6 +41,7 @@ class SimRobot final : public Robot {
   // Moves "target" or "beacon" (the same point here) to `position`. Returns false when this task
   // has no such object. Throws std::invalid_argument for a non-finite position.
   bool move_object(std::string_view object, sim::Vec2 position) override;
+  bool unplug_motor(std::size_t motor) override;
 
  private:
   void refresh_world();

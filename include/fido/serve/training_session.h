@@ -118,6 +118,10 @@ class TrainingSession {
   SessionStatus reset();                     // forgets everything learned, restarts the robot
   // Moves a world object of the simulated robot; refused for other robots or unknown objects.
   SessionStatus move_object(std::string_view object, sim::Vec2 position);
+  // Unplugs motor `motor` (1-based, as the page numbers them) of a simulated robot that has
+  // motors to unplug (Thing One and Thing Two's tasks: the limping robot by hand), until a reset.
+  // std::invalid_argument for a motor the robot lacks; refused for other robots.
+  SessionStatus unplug_motor(std::size_t motor);
 
   // The latest status, without queueing.
   SessionStatus status() const;

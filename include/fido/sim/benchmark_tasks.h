@@ -54,7 +54,7 @@ class FlashTask final : public Task {
   void set_light(double intensity);
   const World& world() const { return world_; }
   const World* scene() const override { return &world_; }
-  SceneView scene_view() const override { return {{0.0, 0.0}, 200.0, true}; }
+  SceneView scene_view() const override { return {{0.0, 0.0}, 200.0, true, {}, {}, {}}; }
 
  private:
   TaskSpec spec_;
@@ -84,6 +84,7 @@ class FloatTask final : public Task {
   double distance() const;
   const World& world() const { return world_; }
   const World* scene() const override { return &world_; }
+  SceneView scene_view() const override { return {{}, 800.0, false, {}, {}, {"target"}}; }
   bool move_object(std::string_view object, Vec2 position) override;
 
  private:
@@ -117,6 +118,7 @@ class DriveTask final : public Task {
   double distance() const;
   const World& world() const { return world_; }
   const World* scene() const override { return &world_; }
+  SceneView scene_view() const override { return {{}, 800.0, false, {}, {}, {"target"}}; }
   bool move_object(std::string_view object, Vec2 position) override;
 
   struct Placement {
@@ -161,7 +163,9 @@ class LineTask final : public Task {
   const World& world() const { return world_; }
   const World* scene() const override { return &world_; }
   // The line is the x-axis and the robot drives along it: follow the robot in x.
-  SceneView scene_view() const override { return {{world_.robot.position.x, 0.0}, 400.0, false}; }
+  SceneView scene_view() const override {
+    return {{world_.robot.position.x, 0.0}, 400.0, false, {}, {}, {}};
+  }
 
   // The trial-end test's memory: the last kWindow steps, band 60 px, mean progress 10 px/step.
   using Window = TrialWindow;

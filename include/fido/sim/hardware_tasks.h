@@ -50,6 +50,9 @@ class StayStillTask final : public Task {
   std::uint64_t trials_completed() const override { return trials_; }
 
   const ThingOne& robot() const { return robot_; }
+  const World* scene() const override { return &robot_.world(); }
+  SceneView scene_view() const override;
+  bool unplug_motor(std::size_t motor) override;
   // The wheels' travel over the last step as a fraction of full speed: the centre's displacement
   // plus half the wheelbase times the turn, over max_speed.
   static double motion(const ThingOne& robot, const Pose& before);
@@ -86,6 +89,11 @@ class DriveToPointTask final : public Task {
   std::uint64_t trials_completed() const override { return trials_; }
 
   const ThingOne& robot() const { return robot_; }
+  const World* scene() const override { return &robot_.world(); }
+  SceneView scene_view() const override;
+  // "target" (or "beacon"): the point to drive to, mid-trial.
+  bool move_object(std::string_view object, Vec2 position) override;
+  bool unplug_motor(std::size_t motor) override;
   // Starts a trial with the robot and the target placed by hand.
   void place(const Pose& robot, Vec2 target);
   double distance() const;
@@ -126,6 +134,9 @@ class DriveStraightTask final : public Task {
 
   const ThingTwo& robot() const { return robot_; }
   ThingTwo& robot() { return robot_; }
+  const World* scene() const override { return &robot_.world(); }
+  SceneView scene_view() const override;
+  bool unplug_motor(std::size_t motor) override;
   // The reward of a step from `before` to the robot's pose now.
   static double straightness_reward(const Pose& before, const Pose& after);
 
@@ -162,6 +173,9 @@ class LineFollowingTask final : public Task {
 
   Variant variant() const { return variant_; }
   const ThingTwo& robot() const { return robot_; }
+  const World* scene() const override { return &robot_.world(); }
+  SceneView scene_view() const override;
+  bool unplug_motor(std::size_t motor) override;
   // Starts a trial with the robot placed by hand (the window starts empty).
   void place(const Pose& robot);
 
@@ -197,6 +211,11 @@ class FetchTask final : public Task {
   std::uint64_t trials_completed() const override { return trials_; }
 
   const ThingTwo& robot() const { return robot_; }
+  const World* scene() const override { return &robot_.world(); }
+  SceneView scene_view() const override;
+  // "ball": where the ball lies, mid-trial.
+  bool move_object(std::string_view object, Vec2 position) override;
+  bool unplug_motor(std::size_t motor) override;
   // Starts a trial with the robot and the ball placed by hand.
   void place(const Pose& robot, Vec2 ball);
   double distance() const;

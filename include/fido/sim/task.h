@@ -31,11 +31,18 @@ namespace fido::sim {
 
 struct World;
 
-// The part of a task's world worth showing a person (the training page), in world px.
+// The part of a task's world worth showing a person (the training page), in world px, and the
+// body to draw there.
 struct SceneView {
   Vec2 centre{};
   double radius = 800.0;
   bool shows_light = false;  // the ambient light is part of the task (flash)
+  // A body other than the differential drive: the wheels' mounting angles around the centre (rad,
+  // robot frame; Thing Two's three at kKiwiWheelAngles), and which of them are plugged in.
+  std::vector<double> wheel_angles;
+  std::vector<bool> wheels_plugged;
+  // The objects a person may drag (move_object's names).
+  std::vector<std::string> draggable;
 };
 
 // Where the paper reports a task (its Tables 3-5 for the hardware tasks), for the benchmark's
@@ -93,6 +100,13 @@ class Task {
   virtual bool move_object(std::string_view object, Vec2 position) {
     (void)object;
     (void)position;
+    return false;
+  }
+  // Unplugs motor `motor` (0-based) of the task's robot: its command is ignored from now on until
+  // the next reset() (the limping robot of docs/hardware-tasks.md, by hand). Returns false when the
+  // robot has no motors to unplug (the default). Throws std::out_of_range for a motor it lacks.
+  virtual bool unplug_motor(std::size_t motor) {
+    (void)motor;
     return false;
   }
 };
