@@ -6,7 +6,8 @@
 
 namespace fido::serve {
 
-void StatusPublisher::publish(SessionStatus status, std::shared_ptr<const std::string> world) {
+SessionStatus StatusPublisher::publish(SessionStatus status,
+                                       std::shared_ptr<const std::string> world) {
   std::lock_guard lock(mutex_);
   if (world) world_ = std::move(world);
   status.version = ++version_;
@@ -18,6 +19,7 @@ void StatusPublisher::publish(SessionStatus status, std::shared_ptr<const std::s
   status_ = std::move(status);
   snapshot_ = std::move(doc);
   changed_.notify_all();
+  return status_;
 }
 
 bool StatusPublisher::has_world() const {

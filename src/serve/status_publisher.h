@@ -17,8 +17,8 @@ namespace fido::serve {
 class StatusPublisher {
  public:
   // Publishes `status` (its version is set here) and, when given, a new world snapshot (JSON);
-  // nullptr keeps the last one. Wakes every wait_for_change().
-  void publish(SessionStatus status, std::shared_ptr<const std::string> world);
+  // nullptr keeps the last one. Wakes every wait_for_change(). Returns the status published.
+  SessionStatus publish(SessionStatus status, std::shared_ptr<const std::string> world);
   // Whether a world snapshot was ever published.
   bool has_world() const;
 

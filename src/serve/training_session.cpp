@@ -305,7 +305,8 @@ struct TrainingSession::State {
 
   // --- Publishing -----------------------------------------------------------------------------
   // Builds the status and the JSON documents; called on the learner thread after every change.
-  void publish() {
+  // Returns the status published.
+  SessionStatus publish() {
     SessionStatus s;
     s.mode = mode;
     const LearnerStats stats = learner->stats();
@@ -354,14 +355,17 @@ struct TrainingSession::State {
           world_to_json(*scene, robot->scene_view()).dump());
       world_changed = false;
     }
-    publisher.publish(std::move(s), std::move(world));
+    return publisher.publish(std::move(s), std::move(world));
   }
 
   // --- Queueing -------------------------------------------------------------------------------
-  // Runs `command` on the learner thread and returns the status after it.
+  // Runs `command` on the learner thread and returns the status right after it (not a later
+  // control step's).
   SessionStatus call(std::function<void()> command) {
+    // Shared: if the caller gives up waiting, the command may still run later.
+    auto after = std::make_shared<SessionStatus>();
     queue.call(
-        [this, command = std::move(command)] {
+        [this, after, command = std::move(command)] {
           try {
             command();
           } catch (...) {
@@ -370,10 +374,10 @@ struct TrainingSession::State {
             publish();
             throw;
           }
-          publish();
+          *after = publish();
         },
         kCommandTimeout);
-    return publisher.status();
+    return std::move(*after);
   }
 
   SessionConfig config;
