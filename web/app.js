@@ -320,7 +320,8 @@
     worldAt = now;
     from = shown ? { ...shown } : null;
     settleDrops();
-    $('drag-hint').hidden = !(w && (w.target || w.beacon));
+    updateDragHint(w);
+    applyPlugged(w);
     updateView();
     if (robotView && status) applyRobotIo(status);
     if (!w) return;
@@ -342,6 +343,73 @@
     $('motors').textContent = w.motors && w.motors.length ? w.motors.map((m) => fmt(m)).join('  ') : '—';
     $('light-row').hidden = w.light == null;
     if (w.light != null) $('light').textContent = fmt(w.light);
+  }
+
+  // What the pointer may move: the snapshot's `draggable` (older servers: the target and the
+  // beacon, wherever they are), each only while the world has it.
+  const DRAG_ICONS = { target: '◎', beacon: '◆', ball: '●' };
+  function draggables(w) {
+    if (!w) return [];
+    const names = Array.isArray(w.draggable) ? w.draggable.filter((n) => typeof n === 'string') : ['target', 'beacon'];
+    return names.filter((n) => w[n] && finite(w[n].x) && finite(w[n].y));
+  }
+  let dragHintText = null;
+  function updateDragHint(w) {
+    const names = draggables(w);
+    // in drive and float the beacon sits on the target and moves with it
+    const shown = names.filter((n) => !(n === 'beacon' && names.includes('target') && w.target &&
+      Math.hypot(w.target.x - w.beacon.x, w.target.y - w.beacon.y) < 1));
+    const text = shown.length ? 'drag the ' + shown.map((n) => n + ' ' + (DRAG_ICONS[n] || '')).join(' or the ').trim() : '';
+    if (text === dragHintText) return;
+    dragHintText = text;
+    $('drag-hint').textContent = text;
+    $('drag-hint').hidden = !text;
+    canvas.setAttribute('aria-label', 'the simulated world' + (text ? '; ' + text.replace(/ [◎◆●]/g, '') : ''));
+  }
+
+  // ---- Unplugging motors (Thing One and Two): one button per motor while the world has them
+  let pluggedShape = '';
+  function applyPlugged(w) {
+    const plugged = w && Array.isArray(w.plugged) ? w.plugged : [];
+    const row = $('unplug-row');
+    const box = $('unplug-buttons');
+    if (String(plugged.length) !== pluggedShape) {
+      pluggedShape = String(plugged.length);
+      box.replaceChildren();
+      plugged.forEach((_, i) => {
+        const b = el('button', 'btn btn-plain btn-unplug');
+        b.type = 'button';
+        b.id = 'unplug-' + (i + 1);
+        b.dataset.motor = String(i + 1);
+        b.addEventListener('click', () => unplug(i + 1, b));
+        box.append(b);
+      });
+    }
+    row.hidden = plugged.length === 0;
+    plugged.forEach((on, i) => {
+      const b = box.children[i];
+      // two lines on a phone: "Unplug" over "motor N", or "motor N" over "unplugged"
+      const words = on ? ['Unplug', 'motor ' + (i + 1)] : ['motor ' + (i + 1), 'unplugged'];
+      if (b.textContent !== words.join(' ')) b.replaceChildren(el('span', null, words[0]), ' ', el('span', null, words[1]));
+      b.dataset.plugged = String(!!on);
+      b.disabled = unauthorized || !on || b.dataset.pending === '1';
+    });
+  }
+
+  async function unplug(n, b) {
+    b.dataset.pending = '1';
+    b.disabled = true;
+    try {
+      await command('/api/unplug', { motor: n });
+      showFeedback('motor ' + n + ' unplugged until a reset', 'ok-neutral');
+      // the stream brings the new world too; this shows it at once
+      try { applyWorld(await api('GET', '/api/world')); } catch (e) { /* the stream will */ }
+    } catch (e) {
+      showFeedback('Unplug failed: ' + e.message, 'error');
+    } finally {
+      delete b.dataset.pending;
+      applyPlugged(world);
+    }
   }
 
   function rgbCss(c) {
@@ -469,8 +537,25 @@
     drawBeacon();
     shown = robotPose(now);
     drawRobot(shown);
+    drawBall();
     drawLight(w);
+    markDrawn();
     window.fidoFrames++;
+  }
+
+  // What the last frame drew, as data attributes on the canvas (the browser test reads them):
+  // data-body (kiwi | differential), data-wheels, data-wheels-unplugged, data-ball, data-target.
+  const drawn = { body: '', wheels: 0, unplugged: 0, ball: false, target: false };
+  let drawnKey = '';
+  function markDrawn() {
+    const key = JSON.stringify(drawn);
+    if (key === drawnKey) return;
+    drawnKey = key;
+    canvas.dataset.body = drawn.body;
+    canvas.dataset.wheels = String(drawn.wheels);
+    canvas.dataset.wheelsUnplugged = String(drawn.unplugged);
+    canvas.dataset.ball = drawn.ball ? '1' : '0';
+    canvas.dataset.target = drawn.target ? '1' : '0';
   }
 
   function drawGrid(w, h) {
@@ -543,6 +628,7 @@
 
   function drawTarget() {
     const o = objectAt('target');
+    drawn.target = !!o;
     if (!o) return;
     const [sx, sy] = toScreen(o.x, o.y);
     const r = Math.max(10, (o.radius || 60) * screen.scale);
@@ -577,18 +663,89 @@
     if (!same) label('beacon', sx, sy + 30, '#b3007a');
   }
 
+  function drawBall() {
+    const o = objectAt('ball');
+    drawn.ball = !!o;
+    if (!o) return;
+    const [sx, sy] = toScreen(o.x, o.y);
+    const r = Math.max(7, (o.radius || 20) * screen.scale);
+    ctx2d.fillStyle = '#ff7a00';
+    ctx2d.strokeStyle = '#111';
+    ctx2d.lineWidth = 2.5;
+    ctx2d.beginPath(); ctx2d.arc(sx, sy, r, 0, 2 * Math.PI); ctx2d.fill(); ctx2d.stroke();
+    // a highlight, so that it reads as a ball
+    ctx2d.fillStyle = 'rgba(255,255,255,0.7)';
+    ctx2d.beginPath(); ctx2d.arc(sx - r * 0.35, sy - r * 0.35, r * 0.28, 0, 2 * Math.PI); ctx2d.fill();
+    label('ball', sx, sy - r - 8, '#b35500');
+  }
+
+  // One wheel: a rectangle centred at (cx, cy) in the robot's canvas frame, its long side along
+  // the x axis after rotating by `rot`, black (with a white `outline`), or grey, dashed and
+  // crossed out in red when unplugged.
+  function drawWheel(cx, cy, rot, len, thick, plugged, outline) {
+    ctx2d.save();
+    ctx2d.translate(cx, cy);
+    ctx2d.rotate(rot);
+    if (plugged) {
+      ctx2d.fillStyle = '#111';
+      ctx2d.fillRect(-len / 2, -thick / 2, len, thick);
+      if (outline) {  // keeps it apart from a dark body
+        ctx2d.strokeStyle = '#fff';
+        ctx2d.lineWidth = 1.5;
+        ctx2d.strokeRect(-len / 2, -thick / 2, len, thick);
+      }
+    } else {
+      ctx2d.fillStyle = '#d2d2cc';
+      ctx2d.fillRect(-len / 2, -thick / 2, len, thick);
+      ctx2d.strokeStyle = '#6a6a6a';
+      ctx2d.lineWidth = 1.5;
+      ctx2d.setLineDash([3, 2]);
+      ctx2d.strokeRect(-len / 2, -thick / 2, len, thick);
+      ctx2d.setLineDash([]);
+      ctx2d.strokeStyle = '#c40f0f';
+      ctx2d.lineWidth = 2;
+      const h = Math.max(thick, len * 0.35) / 2;
+      ctx2d.beginPath();
+      ctx2d.moveTo(-h, -h); ctx2d.lineTo(h, h); ctx2d.moveTo(-h, h); ctx2d.lineTo(h, -h);
+      ctx2d.stroke();
+    }
+    ctx2d.restore();
+  }
+
   function drawRobot(p) {
     const [sx, sy] = toScreen(p.x, p.y);
     const r = Math.max(11, (world.robot.radius || 40) * screen.scale);  // legible on a phone
     const led = world.led ? rgbCss(world.led) : '#888';
     const a = -p.heading;  // y flips on screen
+    const plugged = Array.isArray(world.plugged) ? world.plugged : [];
+    const kiwi = Array.isArray(world.wheels) && world.wheels.length > 0;
     ctx2d.save();
     ctx2d.translate(sx, sy);
     ctx2d.rotate(a);
-    // wheels
-    ctx2d.fillStyle = '#111';
-    ctx2d.fillRect(-r * 0.45, -r - 3, r * 0.9, 6);
-    ctx2d.fillRect(-r * 0.45, r - 3, r * 0.9, 6);
+    // wheels, tangent to the body
+    let unplugged = 0;
+    if (kiwi) {
+      // a kiwi body: each wheel at its mounting angle in the robot frame (y up there, down here),
+      // just outside the rim and rolling along the tangent
+      const len = Math.max(12, r * 0.8), thick = Math.max(6, r * 0.28);
+      const at = r + 1 + thick / 2;  // its inner side on the body's outline
+      for (const wh of world.wheels) {
+        const t = finite(wh.angle) ? wh.angle : 0;
+        const on = wh.plugged !== false;
+        if (!on) unplugged++;
+        drawWheel(at * Math.cos(t), -at * Math.sin(t), -t + Math.PI / 2, len, thick, on, true);
+      }
+    } else {
+      // a differential drive: motor 1 is the left wheel (y up: above the heading), motor 2 the right
+      for (const [i, y] of [[0, -r], [1, r]]) {
+        const on = plugged[i] !== false;
+        if (!on) unplugged++;
+        drawWheel(0, y, 0, r * 0.9, 6, on);
+      }
+    }
+    drawn.body = kiwi ? 'kiwi' : 'differential';
+    drawn.wheels = kiwi ? world.wheels.length : 2;
+    drawn.unplugged = unplugged;
     // body in the LED's colour
     ctx2d.fillStyle = led;
     ctx2d.strokeStyle = '#111';
@@ -598,17 +755,23 @@
     ctx2d.strokeStyle = '#fff';
     ctx2d.lineWidth = 1.5;
     ctx2d.beginPath(); ctx2d.arc(0, 0, Math.max(1, r - 3), 0, 2 * Math.PI); ctx2d.stroke();
-    // heading: an orange nose out in front, and a line from the centre
+    // heading: an orange nose out in front (a kiwi's, inside the body: its first wheel is in
+    // front), and a line from the centre
     ctx2d.fillStyle = '#ff8c00';
     ctx2d.strokeStyle = '#111';
     ctx2d.lineWidth = 2;
     ctx2d.beginPath();
-    ctx2d.moveTo(r + 12, 0); ctx2d.lineTo(r * 0.55, -r * 0.55); ctx2d.lineTo(r * 0.55, r * 0.55); ctx2d.closePath();
+    if (kiwi) {
+      ctx2d.moveTo(r * 0.78, 0); ctx2d.lineTo(r * 0.2, -r * 0.42); ctx2d.lineTo(r * 0.2, r * 0.42);
+    } else {
+      ctx2d.moveTo(r + 12, 0); ctx2d.lineTo(r * 0.55, -r * 0.55); ctx2d.lineTo(r * 0.55, r * 0.55);
+    }
+    ctx2d.closePath();
     ctx2d.fill(); ctx2d.stroke();
     const lum = world.led ? 0.3 * world.led.r + 0.59 * world.led.g + 0.11 * world.led.b : 0.5;
     ctx2d.strokeStyle = lum < 0.5 ? '#fff' : '#111';
     ctx2d.lineWidth = 2.5;
-    ctx2d.beginPath(); ctx2d.moveTo(0, 0); ctx2d.lineTo(r * 0.7, 0); ctx2d.stroke();
+    if (!kiwi) { ctx2d.beginPath(); ctx2d.moveTo(0, 0); ctx2d.lineTo(r * 0.7, 0); ctx2d.stroke(); }
     ctx2d.restore();
     // buzzing: rings when the volume is up
     const bz = world.buzzer;
@@ -641,7 +804,8 @@
     ctx2d.fillText(text, x, y);
   }
 
-  // ---- Dragging the target and the beacon (pointer events: mouse, finger, pen)
+  // ---- Dragging what the world lets move: the target, the beacon, the ball (pointer events:
+  // mouse, finger, pen)
   let dragging = null;  // {name, pointerId, lastSent, pending}
 
   function pick(ev) {
@@ -649,13 +813,15 @@
     const rect = canvas.getBoundingClientRect();
     const sx = ev.clientX - rect.left, sy = ev.clientY - rect.top;
     let best = null;
-    // the target first: in drive and float the beacon sits on it and follows it
-    for (const name of ['target', 'beacon']) {
+    // in the snapshot's order: the target first, since in drive and float the beacon sits on it
+    // and follows it; the nearest wins by more than 4 px
+    for (const name of draggables(world)) {
       const o = objectAt(name);
       if (!o) continue;
       const [ox, oy] = toScreen(o.x, o.y);
       const d = Math.hypot(sx - ox, sy - oy);
-      const reach = Math.max(28, name === 'target' ? (o.radius || 60) * screen.scale : 0);
+      const size = name === 'target' ? (o.radius || 60) : name === 'ball' ? (o.radius || 20) + 8 : 0;
+      const reach = Math.max(28, size * screen.scale);
       if (d <= reach && (!best || d < best.d - 4)) best = { name, d };
     }
     return best && best.name;

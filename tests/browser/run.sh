@@ -5,8 +5,10 @@
 #   page.test.mjs   the simulator (--robot sim --task drive);
 #   robot.test.mjs  a real robot over the robot protocol (docs/robot-protocol.md):
 #                   examples/robots/line_robot.py, and tests/robots/bad_robot.py --mode silent
-#                   --after 1 (it never answers an act) for the fault banner.
-# Both run, one after the other; the exit status is non-zero when either failed. Run from
+#                   --after 1 (it never answers an act) for the fault banner;
+#   hardware.test.mjs  the paper's hardware tasks in the simulator: fetch (Thing Two's kiwi
+#                   body, its ball, the unplug buttons) and draw-square (no world: the bar view).
+# All run, one after the other; the exit status is non-zero when any failed. Run from
 # anywhere; screenshots go to $FIDO_ARTIFACTS (default tests/browser/artifacts/).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -93,9 +95,11 @@ done
 start_server "$tmp/line.log" --robot "exec:python3 $(printf %q "$line_robot") --seed 1" \
   --robot-timeout 2000 --model "$tmp/line.fido" --actions-per-reward 1 --mode train --seed 1 || exit 1
 line_port="$port"
+line_pid="$server_pid"
 start_server "$tmp/bad.log" --robot "exec:python3 $(printf %q "$bad_robot") --mode silent --after 1" \
   --robot-timeout 2000 --model "$tmp/bad.fido" --mode paused --seed 1 || exit 1
 bad_port="$port"
+bad_pid="$server_pid"
 robot_status=0
 FIDO_URL="http://127.0.0.1:$line_port" FIDO_FAULT_URL="http://127.0.0.1:$bad_port" FIDO_TOKEN="$token" \
   FIDO_ARTIFACTS="$artifacts" \
@@ -106,4 +110,28 @@ if [ "$robot_status" -ne 0 ]; then
   echo "--- bad_robot.py --mode silent" >&2; cat "$tmp/bad.log" >&2
   [ "$status" -ne 0 ] || status="$robot_status"
 fi
+stop_server "$line_pid"
+stop_server "$bad_pid"
+
+# 3. The hardware tasks: Thing Two fetching its ball, and a task with no world to draw.
+start_server "$tmp/fetch.log" --robot sim --task fetch \
+  --model "$tmp/fetch.fido" --actions-per-reward 1 --mode paused --seed 1 || exit 1
+fetch_port="$port"
+fetch_pid="$server_pid"
+start_server "$tmp/square.log" --robot sim --task draw-square \
+  --model "$tmp/square.fido" --mode paused --seed 1 || exit 1
+square_port="$port"
+square_pid="$server_pid"
+hardware_status=0
+FIDO_URL="http://127.0.0.1:$fetch_port" FIDO_BARS_URL="http://127.0.0.1:$square_port" FIDO_TOKEN="$token" \
+  FIDO_ARTIFACTS="$artifacts" \
+  node --test --test-reporter=spec "$here/hardware.test.mjs" || hardware_status=$?
+if [ "$hardware_status" -ne 0 ]; then
+  echo "run.sh: the hardware tasks' browser test failed; the servers' logs:" >&2
+  echo "--- fetch" >&2; cat "$tmp/fetch.log" >&2
+  echo "--- draw-square" >&2; cat "$tmp/square.log" >&2
+  [ "$status" -ne 0 ] || status="$hardware_status"
+fi
+stop_server "$fetch_pid"
+stop_server "$square_pid"
 exit "$status"

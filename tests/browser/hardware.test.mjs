@@ -1,0 +1,259 @@
+// The training page in a real browser for the paper's hardware tasks (docs/hardware-tasks.md):
+// Thing Two's kiwi body, its ball and its unplug buttons in fetch, and the bar view of a task
+// with no world (draw-square). tests/browser/run.sh starts the servers. Env:
+//   FIDO_URL         a `fido serve --task fetch --mode paused --actions-per-reward 1` (required)
+//   FIDO_BARS_URL    a `fido serve --task draw-square --mode paused` (required)
+//   FIDO_TOKEN       both servers' access token (required)
+//   FIDO_ARTIFACTS   where screenshots go (default tests/browser/artifacts/)
+//   FIDO_CHROMIUM    the browser (default /usr/bin/chromium)
+//   FIDO_WEB_DIR     for working on the page without rebuilding fido: serve web/ from this folder
+//                    instead of the files embedded in the binary (the API still goes to the server)
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const base = (process.env.FIDO_URL || '').replace(/\/$/, '');
+const barsBase = (process.env.FIDO_BARS_URL || '').replace(/\/$/, '');
+const token = process.env.FIDO_TOKEN || '';
+const artifacts = process.env.FIDO_ARTIFACTS || path.join(here, 'artifacts');
+const webDir = process.env.FIDO_WEB_DIR || '';
+if (!base || !barsBase || !token) throw new Error('set FIDO_URL, FIDO_BARS_URL and FIDO_TOKEN (tests/browser/run.sh does)');
+fs.mkdirSync(artifacts, { recursive: true });
+
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+const PHONE = { width: 360, height: 740 };
+
+async function api(server, method, p, body) {
+  const headers = { Authorization: 'Bearer ' + token };
+  if (body !== undefined) headers['Content-Type'] = 'application/json';
+  const res = await fetch(server + p, { method, headers, body: body === undefined ? undefined : JSON.stringify(body) });
+  const text = await res.text();
+  let json = null;
+  try { json = JSON.parse(text); } catch { /* not JSON */ }
+  return { code: res.status, json, text };
+}
+async function status(server = base) {
+  const r = await api(server, 'GET', '/api/status');
+  assert.equal(r.code, 200, 'GET /api/status: ' + r.text);
+  return r.json;
+}
+async function worldNow() {
+  const r = await api(base, 'GET', '/api/world');
+  assert.equal(r.code, 200, 'GET /api/world: ' + r.text);
+  return r.json;
+}
+async function waitFor(what, probe, timeoutMs = 5000, everyMs = 50) {
+  const end = Date.now() + timeoutMs;
+  let last;
+  for (;;) {
+    last = await probe();
+    if (last) return last;
+    if (Date.now() > end) assert.fail('timed out waiting for ' + what + (last === undefined ? '' : ' (last: ' + JSON.stringify(last) + ')'));
+    await sleep(everyMs);
+  }
+}
+const statusWhere = (what, pred, timeoutMs) =>
+  waitFor(what, async () => { const s = await status(); return pred(s) ? s : false; }, timeoutMs);
+
+let browser;
+const pageErrors = [];
+// `expected`: what a page may log, e.g. the 404 of GET /api/world where a task has no world.
+async function openPage(server, expected = []) {
+  const report = (line) => { if (!expected.some((re) => re.test(line))) pageErrors.push(line); };
+  const ctx = await browser.newContext({ viewport: PHONE, deviceScaleFactor: 2, hasTouch: true });
+  if (webDir) {
+    await ctx.route((url) => !url.pathname.startsWith('/api/'), async (route) => {
+      const name = new URL(route.request().url()).pathname.replace(/^\/$/, '/index.html');
+      const file = path.join(webDir, path.basename(name));
+      const type = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.svg': 'image/svg+xml' }[path.extname(file)];
+      if (!fs.existsSync(file)) return route.fulfill({ status: 404, body: '' });
+      await route.fulfill({ status: 200, headers: { 'content-type': type || 'application/octet-stream' }, body: fs.readFileSync(file) });
+    });
+  }
+  const p = await ctx.newPage();
+  p.on('pageerror', (e) => report('pageerror: ' + e.message));
+  p.on('console', (m) => { if (m.type() === 'error') report('console: ' + m.text()); });
+  p.on('response', (r) => { if (r.status() >= 400) report(r.status() + ' ' + r.request().method() + ' ' + r.url()); });
+  const res = await p.goto(server + '/?token=' + encodeURIComponent(token));
+  assert.equal(res.status(), 200);
+  await p.waitForFunction(() => document.getElementById('conn').textContent === 'connected', null, { timeout: 5000 });
+  return p;
+}
+
+// The colour of the canvas at a world point and a few CSS px from it along `angle` (world
+// radians, y up): the mean of a 3x3 device-pixel patch.
+const canvasColour = (p, x, y, out = 0, angle = 0) => p.evaluate(([x, y, out, angle]) => {
+  const c = document.getElementById('world');
+  const r = c.getBoundingClientRect();
+  const at = window.fidoToClient(x, y);
+  const k = c.width / r.width;
+  const px = Math.round((at.x - r.left + out * Math.cos(angle)) * k);
+  const py = Math.round((at.y - r.top - out * Math.sin(angle)) * k);
+  const d = c.getContext('2d').getImageData(px - 1, py - 1, 3, 3).data;
+  const sum = [0, 0, 0];
+  for (let i = 0; i < d.length; i += 4) for (let j = 0; j < 3; j++) sum[j] += d[i + j];
+  return sum.map((v) => Math.round(v / 9));
+}, [x, y, out, angle]);
+const dark = ([r, g, b]) => Math.max(r, g, b) < 70;
+const orange = ([r, g, b]) => r > 200 && g > 80 && g < 170 && b < 60;
+
+// The on-screen radius of the robot's body, in CSS px, as the page draws it.
+const bodyRadius = (p, w) => p.evaluate(([x, y, radius]) => {
+  const a = window.fidoToClient(x, y), b = window.fidoToClient(x + 100, y);
+  return Math.max(11, radius * (b.x - a.x) / 100);
+}, [w.robot.x, w.robot.y, w.robot.radius]);
+
+// Wheel i's colour just outside the rim (its middle), and the background between it and the next one.
+async function wheelColours(p, w) {
+  const rr = await bodyRadius(p, w);
+  const out = [];
+  for (const wh of w.wheels) {
+    const a = w.robot.heading + wh.angle;
+    out.push({
+      wheel: await canvasColour(p, w.robot.x, w.robot.y, rr + 4, a),
+      between: await canvasColour(p, w.robot.x, w.robot.y, rr + 4, a + Math.PI / 3),
+    });
+  }
+  return out;
+}
+
+let page;
+before(async () => {
+  browser = await chromium.launch({
+    executablePath: process.env.FIDO_CHROMIUM || '/usr/bin/chromium',
+    args: ['--headless=new', '--no-sandbox', '--disable-gpu'],
+  });
+  page = await openPage(base);
+});
+
+after(async () => { await browser?.close(); });
+
+test('fetch: the canvas draws the kiwi body with its three wheels, and the ball', async () => {
+  await page.waitForFunction(() => window.fidoEvents >= 1 && window.fidoFrames >= 10, null, { timeout: 5000 });
+  const st = await status();
+  assert.equal(st.task, 'fetch');
+  assert.equal(await page.isVisible('#world'), true, 'the scene is drawn');
+  assert.equal(await page.isVisible('#robot-view'), false, 'not the bar view');
+  const w = await worldNow();
+  assert.equal(w.wheels.length, 3, 'a kiwi body');
+  assert.deepEqual(w.plugged, [true, true, true]);
+  assert.deepEqual(w.draggable, ['ball']);
+  assert.ok(w.ball, 'fetch has a ball');
+  await page.waitForFunction(() => document.getElementById('world').dataset.wheels === '3', null, { timeout: 3000 });
+  const drawn = await page.evaluate(() => ({ ...document.getElementById('world').dataset }));
+  assert.deepEqual(drawn, { body: 'kiwi', wheels: '3', wheelsUnplugged: '0', ball: '1', target: '0' });
+
+  await sleep(300);  // the view glides into place
+  const cols = await wheelColours(page, w);
+  cols.forEach((c, i) => {
+    assert.ok(dark(c.wheel), `wheel ${i + 1} is drawn where it is mounted: ${c.wheel}`);
+    assert.ok(!dark(c.between), `nothing is drawn between wheels ${i + 1} and ${(i + 1) % 3 + 1}: ${c.between}`);
+  });
+  const ball = await canvasColour(page, w.ball.x, w.ball.y, w.ball.radius * 0.3, -Math.PI / 4);
+  assert.ok(orange(ball), 'the ball is orange: ' + ball);
+  assert.equal(await page.isVisible('#drag-hint'), true);
+  assert.match(await page.textContent('#drag-hint'), /ball/);
+});
+
+test('dragging the ball moves it in the world', async () => {
+  const w0 = await worldNow();
+  const { x: bx, y: by } = w0.ball;
+  const geo = await page.evaluate(([x, y]) => {
+    const a = window.fidoToClient(x, y), b = window.fidoToClient(x + 100, y);
+    const r = document.getElementById('world').getBoundingClientRect();
+    return { a, scale: (b.x - a.x) / 100, rect: { left: r.left, top: r.top, width: r.width, height: r.height } };
+  }, [bx, by]);
+  const cx = geo.rect.left + geo.rect.width / 2, cy = geo.rect.top + geo.rect.height * 0.3;
+  const len = Math.hypot(cx - geo.a.x, cy - geo.a.y) || 1;
+  const dx = Math.round(((cx - geo.a.x) / len) * 60) || 60, dy = Math.round(((cy - geo.a.y) / len) * 60) || 0;
+  await page.mouse.move(geo.a.x, geo.a.y);
+  await page.mouse.down();
+  await page.mouse.move(geo.a.x + dx, geo.a.y + dy, { steps: 8 });
+  await page.mouse.up();
+  const want = { x: bx + dx / geo.scale, y: by - dy / geo.scale };  // screen y down, world y up
+  const tol = 2 / geo.scale + 1;
+  const w1 = await waitFor(`the ball to move from ${JSON.stringify(w0.ball)} to ${JSON.stringify(want)}`, async () => {
+    const w = await worldNow();
+    return Math.hypot(w.ball.x - want.x, w.ball.y - want.y) <= tol ? w : false;
+  });
+  assert.ok(Math.hypot(w1.ball.x - bx, w1.ball.y - by) > 30, 'the ball moved');
+  assert.equal(w1.target, null, 'fetch has no target');
+});
+
+test('"Unplug motor 2" unplugs it: the world says so, the button is disabled and the wheel greys', async () => {
+  await page.waitForSelector('#unplug-row', { state: 'visible', timeout: 3000 });
+  const labels = await page.$$eval('#unplug-buttons button', (bs) => bs.map((b) => b.textContent));
+  assert.deepEqual(labels, ['Unplug motor 1', 'Unplug motor 2', 'Unplug motor 3']);
+  await page.getByRole('button', { name: 'Unplug motor 2' }).click();
+  const w = await waitFor('motor 2 unplugged', async () => { const x = await worldNow(); return x.plugged[1] === false ? x : false; });
+  assert.deepEqual(w.plugged, [true, false, true]);
+  assert.deepEqual(w.wheels.map((x) => x.plugged), [true, false, true]);
+  await page.waitForFunction(() => document.getElementById('unplug-2').disabled, null, { timeout: 3000 });
+  assert.equal(await page.textContent('#unplug-2'), 'motor 2 unplugged');
+  assert.equal(await page.isDisabled('#unplug-1'), false);
+  assert.equal(await page.isDisabled('#unplug-3'), false);
+  await page.waitForFunction(() => document.getElementById('world').dataset.wheelsUnplugged === '1', null, { timeout: 3000 });
+  const cols = await wheelColours(page, w);
+  assert.ok(dark(cols[0].wheel) && dark(cols[2].wheel), 'wheels 1 and 3 stay black');
+  assert.ok(!dark(cols[1].wheel), 'wheel 2 is drawn unplugged: ' + cols[1].wheel);
+  assert.match(await page.textContent('#feedback'), /motor 2 unplugged/);
+});
+
+test('rewards from the buttons still count with a motor unplugged', async () => {
+  await page.click('#mode-train');
+  await statusWhere('train mode', (s) => s.mode === 'train');
+  const r0 = (await status()).rewards;
+  for (let i = 1; i <= 3; i++) {
+    await statusWhere('waiting for reward', (s) => s.waiting_for_reward === true);
+    await page.waitForFunction(() => !document.getElementById('waiting').hidden, null, { timeout: 3000 });
+    await page.click(i === 2 ? '#bad' : '#good');
+    await statusWhere(`reward ${i} counted`, (s) => s.rewards >= r0 + i);
+  }
+  await sleep(200);
+  const s = await status();
+  assert.equal(s.rewards, r0 + 3);
+  assert.equal(s.last_reward, 1);
+  await page.waitForFunction((n) => document.getElementById('rewards').textContent === String(n), r0 + 3, { timeout: 3000 });
+  assert.deepEqual((await worldNow()).plugged, [true, false, true], 'still unplugged');
+  await statusWhere('waiting for reward', (st) => st.waiting_for_reward === true);
+  await sleep(300);
+  await page.evaluate(() => window.scrollTo(0, 0));
+  await page.screenshot({ path: path.join(artifacts, 'fetch-page-phone.png') });
+});
+
+test('Reset plugs the motors back in', async () => {
+  await page.click('#reset');
+  await page.click('#reset');  // it takes a second tap
+  await waitFor('all plugged in', async () => (await worldNow()).plugged.every((x) => x === true));
+  await page.waitForFunction(() => [...document.querySelectorAll('#unplug-buttons button')].every((b) => !b.disabled), null, { timeout: 3000 });
+  assert.equal(await page.textContent('#unplug-2'), 'Unplug motor 2');
+  await page.waitForFunction(() => document.getElementById('world').dataset.wheelsUnplugged === '0', null, { timeout: 3000 });
+});
+
+test('draw-square (no world): the bar view, no canvas, no unplug buttons', async () => {
+  // the page asks for the world once, and a 404 says there is none
+  const p = await openPage(barsBase, [/^404 GET \S+\/api\/world$/, /^console: Failed to load resource: .* 404/]);
+  await p.waitForSelector('#robot-view', { state: 'visible', timeout: 5000 });
+  const st = await status(barsBase);
+  assert.equal(st.task, 'draw-square');
+  assert.equal((await api(barsBase, 'GET', '/api/world')).code, 404);
+  assert.equal(await p.isVisible('#world'), false, 'the scene canvas is hidden');
+  assert.equal(await p.locator('.world-panel canvas:visible').count(), 0);
+  assert.equal(await p.isVisible('#unplug-row'), false);
+  assert.equal(await p.isVisible('#drag-hint'), false);
+  const names = await p.$$eval('#robot-view .io-row', (rs) => rs.map((r) => r.dataset.name));
+  assert.deepEqual(names, [...st.sensors, ...st.actuators].map((d) => d.name));
+  assert.ok(names.length >= 3 && names.length <= 4, 'three or four bars: ' + names);
+  assert.ok(await p.evaluate(() => document.documentElement.scrollWidth <= document.documentElement.clientWidth), 'no sideways scroll');
+  await p.evaluate(() => window.scrollTo(0, 0));
+  await p.screenshot({ path: path.join(artifacts, 'draw-square-page-phone.png') });
+  await p.context().close();
+});
+
+test('the hardware pages logged no errors and no failed requests', () => {
+  assert.deepEqual(pageErrors, []);
+});
