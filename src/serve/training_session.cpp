@@ -2,21 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
-#include <condition_variable>
-#include <deque>
 #include <exception>
 #include <functional>
-#include <future>
 #include <mutex>
 #include <thread>
 #include <utility>
 
 #include "fido/errors.h"
-#include "learner_kind.h"
 #include "command_queue.h"
+#include "learner_kind.h"
 #include "model_saver.h"
-#include "status_publisher.h"
 #include "status_json.h"
+#include "status_publisher.h"
 
 namespace fido::serve {
 
