@@ -69,8 +69,9 @@ struct SessionStatus {
   std::string transport;            // "sim", "exec", "serial" or "tcp"
   std::optional<std::string> task;  // the simulator's task
   std::vector<double> state, action;
-  // The robot's sensors and actuators by name, with the raw readings behind `state` and what the
-  // actuators output now (the stop values while stopped); empty before the first.
+  // The robot's sensors and actuators by name, with the raw readings it sent last (after the last
+  // action; `state` is what the learner saw before it) and what the actuators output now (the stop
+  // values while stopped); empty before the first.
   std::vector<RobotChannel> sensors, actuators;
   std::vector<double> readings, outputs;
   std::optional<long> watchdog_ms;
