@@ -67,12 +67,9 @@ RobotAddress RobotAddress::parse(std::string_view text) {
       }
       a.baud = std::stoi(std::string(option.substr(5)));
     }
-    switch (a.baud) {
-      case 9600: case 19200: case 38400: case 57600: case 115200: case 230400: case 460800:
-      case 921600: break;
-      default:
-        throw std::invalid_argument("'" + a.text + "': baud must be 9600, 19200, 38400, 57600, "
-                                    "115200, 230400, 460800 or 921600");
+    if (!supported_baud(a.baud)) {
+      throw std::invalid_argument("'" + a.text + "': baud must be 9600, 19200, 38400, 57600, "
+                                  "115200, 230400, 460800 or 921600");
     }
     return a;
   }
@@ -148,6 +145,10 @@ void ProtocolRobot::connect() {
     link_.reset();
     throw RobotFault(address_.text + ": " + e.what());
   }
+  normalise_readings();
+}
+
+void ProtocolRobot::normalise_readings() {
   normalised_.resize(raw_.size());
   for (std::size_t i = 0; i < raw_.size(); ++i) {
     normalised_[i] = protocol::normalise(raw_[i], hello_.sensors[i]);
@@ -222,9 +223,7 @@ void ProtocolRobot::act(std::span<const double> action) {
     fault(e.what());
   }
   raw_ = std::move(sense.values);
-  for (std::size_t i = 0; i < raw_.size(); ++i) {
-    normalised_[i] = protocol::normalise(raw_[i], hello_.sensors[i]);
-  }
+  normalise_readings();
   reward_ = sense.reward;
 }
 

@@ -241,18 +241,19 @@ class DescriptorLink final : public RobotLink {
   std::string closed_;
 };
 
+struct BaudRate {
+  int baud;
+  speed_t speed;
+};
+constexpr BaudRate kBaudRates[] = {{9600, B9600},     {19200, B19200},   {38400, B38400},
+                                   {57600, B57600},   {115200, B115200}, {230400, B230400},
+                                   {460800, B460800}, {921600, B921600}};
+
 speed_t baud_constant(int baud) {
-  switch (baud) {
-    case 9600: return B9600;
-    case 19200: return B19200;
-    case 38400: return B38400;
-    case 57600: return B57600;
-    case 115200: return B115200;
-    case 230400: return B230400;
-    case 460800: return B460800;
-    case 921600: return B921600;
-    default: throw std::invalid_argument("unsupported baud rate " + std::to_string(baud));
+  for (const BaudRate& r : kBaudRates) {
+    if (r.baud == baud) return r.speed;
   }
+  throw std::invalid_argument("unsupported baud rate " + std::to_string(baud));
 }
 
 std::unique_ptr<RobotLink> open_serial(const RobotAddress& address) {
@@ -329,6 +330,13 @@ std::unique_ptr<RobotLink> connect_tcp(const RobotAddress& address,
 }
 
 }  // namespace
+
+bool supported_baud(int baud) {
+  for (const BaudRate& r : kBaudRates) {
+    if (r.baud == baud) return true;
+  }
+  return false;
+}
 
 RobotLink::RobotLink(int read_fd, int write_fd) : read_fd_(read_fd), write_fd_(write_fd) {}
 

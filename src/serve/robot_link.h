@@ -54,6 +54,9 @@ class RobotLink {
   std::string buffer_;  // bytes read past the last line
 };
 
+// Whether a serial port can be opened at `baud` (docs/robot-protocol.md lists the rates).
+bool supported_baud(int baud);
+
 // Opens the link `address` names: starts the program, opens and configures the serial port or
 // connects the socket, within `timeout`. Throws RobotFault naming the address when it cannot.
 // `log` receives each line an exec: program writes to its stderr.

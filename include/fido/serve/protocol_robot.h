@@ -76,6 +76,8 @@ class ProtocolRobot final : public Robot {
 
  private:
   void connect();
+  // normalised_ from raw_, each sensor's range mapped to [-1, 1].
+  void normalise_readings();
   [[noreturn]] void fault(const std::string& what);
 
   RobotAddress address_;
