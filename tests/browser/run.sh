@@ -70,19 +70,26 @@ start_server() {
 artifacts="${FIDO_ARTIFACTS:-$here/artifacts}"
 status=0
 
+# run_suite WHAT FILE LOG...: runs tests/browser/FILE in node (with the FIDO_* variables set before
+# the call), and when it fails prints each server LOG and keeps the first failing status.
+run_suite() {
+  local what="$1" file="$2" rc=0
+  shift 2
+  FIDO_TOKEN="$token" FIDO_ARTIFACTS="$artifacts" \
+    node --test --test-reporter=spec "$here/$file" || rc=$?
+  if [ "$rc" -ne 0 ]; then
+    echo "run.sh: $what browser test failed; the servers' logs:" >&2
+    for log in "$@"; do echo "--- $log" >&2; cat "$log" >&2; done
+    [ "$status" -ne 0 ] || status="$rc"
+  fi
+}
+
 # 1. The simulator.
 start_server "$tmp/sim.log" --robot sim --task drive \
   --model "$tmp/drive.fido" --actions-per-reward 1 --mode train --seed 1 || exit 1
 sim_pid="$server_pid"
-sim_status=0
-FIDO_URL="http://127.0.0.1:$port" FIDO_TOKEN="$token" FIDO_MODEL="$tmp/drive.fido" \
-  FIDO_ARTIFACTS="$artifacts" \
-  node --test --test-reporter=spec "$here/page.test.mjs" || sim_status=$?
-if [ "$sim_status" -ne 0 ]; then
-  echo "run.sh: the simulator's browser test failed; the server's log:" >&2
-  cat "$tmp/sim.log" >&2
-  status="$sim_status"
-fi
+FIDO_URL="http://127.0.0.1:$port" FIDO_MODEL="$tmp/drive.fido" \
+  run_suite "the simulator's" page.test.mjs "$tmp/sim.log"
 stop_server "$sim_pid"
 
 # 2. A real robot over exec:, and one that stops answering (each command is run by /bin/sh -c).
@@ -100,16 +107,8 @@ start_server "$tmp/bad.log" --robot "exec:python3 $(printf %q "$bad_robot") --mo
   --robot-timeout 2000 --model "$tmp/bad.fido" --mode paused --seed 1 || exit 1
 bad_port="$port"
 bad_pid="$server_pid"
-robot_status=0
-FIDO_URL="http://127.0.0.1:$line_port" FIDO_FAULT_URL="http://127.0.0.1:$bad_port" FIDO_TOKEN="$token" \
-  FIDO_ARTIFACTS="$artifacts" \
-  node --test --test-reporter=spec "$here/robot.test.mjs" || robot_status=$?
-if [ "$robot_status" -ne 0 ]; then
-  echo "run.sh: the real robot's browser test failed; the servers' logs:" >&2
-  echo "--- line_robot.py" >&2; cat "$tmp/line.log" >&2
-  echo "--- bad_robot.py --mode silent" >&2; cat "$tmp/bad.log" >&2
-  [ "$status" -ne 0 ] || status="$robot_status"
-fi
+FIDO_URL="http://127.0.0.1:$line_port" FIDO_FAULT_URL="http://127.0.0.1:$bad_port" \
+  run_suite "the real robot's" robot.test.mjs "$tmp/line.log" "$tmp/bad.log"
 stop_server "$line_pid"
 stop_server "$bad_pid"
 
@@ -122,16 +121,8 @@ start_server "$tmp/square.log" --robot sim --task draw-square \
   --model "$tmp/square.fido" --mode paused --seed 1 || exit 1
 square_port="$port"
 square_pid="$server_pid"
-hardware_status=0
-FIDO_URL="http://127.0.0.1:$fetch_port" FIDO_BARS_URL="http://127.0.0.1:$square_port" FIDO_TOKEN="$token" \
-  FIDO_ARTIFACTS="$artifacts" \
-  node --test --test-reporter=spec "$here/hardware.test.mjs" || hardware_status=$?
-if [ "$hardware_status" -ne 0 ]; then
-  echo "run.sh: the hardware tasks' browser test failed; the servers' logs:" >&2
-  echo "--- fetch" >&2; cat "$tmp/fetch.log" >&2
-  echo "--- draw-square" >&2; cat "$tmp/square.log" >&2
-  [ "$status" -ne 0 ] || status="$hardware_status"
-fi
+FIDO_URL="http://127.0.0.1:$fetch_port" FIDO_BARS_URL="http://127.0.0.1:$square_port" \
+  run_suite "the hardware tasks'" hardware.test.mjs "$tmp/fetch.log" "$tmp/square.log"
 stop_server "$fetch_pid"
 stop_server "$square_pid"
 exit "$status"
