@@ -124,6 +124,7 @@ endif()
 
 # --- fido::sim: the headless robot simulator and the benchmark tasks (docs/benchmark.md) ----------
 add_library(fido_sim
+  src/sim/arm_scene.cpp
   src/sim/body.cpp
   src/sim/drive_task.cpp
   src/sim/flash_task.cpp

@@ -197,12 +197,13 @@
   function updateView() {
     const on = !!status && !world && (worldChecked || !isSim(status)) &&
       (Array.isArray(status.sensors) || Array.isArray(status.actuators));
+    // the simulator's LED, buzzer and motors: Thing Three has none of them
+    document.querySelector('.outputs-panel').hidden = on || (!!world && world.body === 'arm');
     if (on === robotView) return;
     robotView = on;
     document.body.classList.toggle('robot-view', on);
     $('robot-view').hidden = !on;
     $('world').hidden = on;
-    document.querySelector('.outputs-panel').hidden = on;  // the simulator's LED, buzzer, motors
   }
 
   const finite = (x) => typeof x === 'number' && isFinite(x);
@@ -347,7 +348,7 @@
 
   // What the pointer may move: the snapshot's `draggable` (older servers: the target and the
   // beacon, wherever they are), each only while the world has it.
-  const DRAG_ICONS = { target: '◎', beacon: '◆', ball: '●' };
+  const DRAG_ICONS = { target: '◎', beacon: '◆', ball: '●', line: '━' };
   function draggables(w) {
     if (!w) return [];
     const names = Array.isArray(w.draggable) ? w.draggable.filter((n) => typeof n === 'string') : ['target', 'beacon'];
@@ -364,7 +365,7 @@
     dragHintText = text;
     $('drag-hint').textContent = text;
     $('drag-hint').hidden = !text;
-    canvas.setAttribute('aria-label', 'the simulated world' + (text ? '; ' + text.replace(/ [◎◆●]/g, '') : ''));
+    canvas.setAttribute('aria-label', 'the simulated world' + (text ? '; ' + text.replace(/ [◎◆●━]/g, '') : ''));
   }
 
   // ---- Unplugging motors (Thing One and Two): one button per motor while the world has them
@@ -521,6 +522,7 @@
     }
 
     const target = world.view || { x: 0, y: 0, radius: 800 };
+    const arm = world.body === 'arm' && world.arm && window.FidoArmView ? world.arm : null;
     if (!view) view = { ...target };
     if (!dragging) {  // the view glides rather than jumps, and holds still under a finger
       const k = 0.3;  // about 50 ms behind at 60 fps: keeps up with a view that follows the robot
@@ -528,7 +530,27 @@
       view.y += (target.y - view.y) * k;
       view.radius += (target.radius - view.radius) * k;
     }
-    screen = { cx: w / 2, cy: h / 2, scale: Math.min(w, h) / (2 * Math.max(1, view.radius)), w, h };
+    // Thing Three: the view from above gets one panel, the page's world transform and the
+    // dragging; arm_view.js draws the other, from the side
+    const panels = arm ? FidoArmView.layout(w, h) : null;
+    const area = panels ? panels.top : { x: 0, y: 0, w, h };
+    screen = { cx: area.x + area.w / 2, cy: area.y + area.h / 2, scale: Math.min(area.w, area.h) / (2 * Math.max(1, view.radius)), w, h };
+    if (arm) {
+      ctx2d.save();
+      ctx2d.beginPath(); ctx2d.rect(area.x, area.y, area.w, area.h); ctx2d.clip();
+      drawGrid(w, h);
+      FidoArmView.drawTop(ctx2d, arm, area, toScreen, screen.scale, label);
+      drawBall();
+      ctx2d.restore();
+      FidoArmView.drawSide(ctx2d, arm, panels.side, label);
+      Object.assign(drawn, { body: 'arm', wheels: 0, unplugged: 0, target: false,
+        sonars: FidoArmView.sonarsOf(arm).length, waypoints: Array.isArray(arm.waypoints) ? arm.waypoints.length : 0 });
+      markDrawn();
+      window.fidoFrames++;
+      return;
+    }
+    drawn.sonars = 0;
+    drawn.waypoints = 0;
 
     drawGrid(w, h);
     drawLine(w, h);
@@ -544,8 +566,9 @@
   }
 
   // What the last frame drew, as data attributes on the canvas (the browser test reads them):
-  // data-body (kiwi | differential), data-wheels, data-wheels-unplugged, data-ball, data-target.
-  const drawn = { body: '', wheels: 0, unplugged: 0, ball: false, target: false };
+  // data-body (kiwi | differential | arm), data-wheels, data-wheels-unplugged, data-ball,
+  // data-target, data-sonars and data-waypoints (the arm's).
+  const drawn = { body: '', wheels: 0, unplugged: 0, ball: false, target: false, sonars: 0, waypoints: 0 };
   let drawnKey = '';
   function markDrawn() {
     const key = JSON.stringify(drawn);
@@ -556,6 +579,8 @@
     canvas.dataset.wheelsUnplugged = String(drawn.unplugged);
     canvas.dataset.ball = drawn.ball ? '1' : '0';
     canvas.dataset.target = drawn.target ? '1' : '0';
+    canvas.dataset.sonars = String(drawn.sonars);
+    canvas.dataset.waypoints = String(drawn.waypoints);
   }
 
   function drawGrid(w, h) {
@@ -583,7 +608,7 @@
   }
 
   function drawLine(w, h) {
-    const l = world.line;
+    const l = objectAt('line');
     if (!l) return;
     const far = 4 * Math.max(view.radius, 1) + Math.hypot(l.x - view.x, l.y - view.y);
     const dx = Math.cos(l.direction), dy = Math.sin(l.direction);
@@ -819,7 +844,10 @@
       const o = objectAt(name);
       if (!o) continue;
       const [ox, oy] = toScreen(o.x, o.y);
-      const d = Math.hypot(sx - ox, sy - oy);
+      // a line is picked anywhere along it (y flips on screen)
+      const d = name === 'line' && finite(o.direction)
+        ? Math.abs(Math.cos(o.direction) * (oy - sy) - Math.sin(o.direction) * (sx - ox))
+        : Math.hypot(sx - ox, sy - oy);
       const size = name === 'target' ? (o.radius || 60) : name === 'ball' ? (o.radius || 20) + 8 : 0;
       const reach = Math.max(28, size * screen.scale);
       if (d <= reach && (!best || d < best.d - 4)) best = { name, d };
@@ -874,7 +902,9 @@
     dragging = null;
     canvas.classList.remove('dragging');
     d.until = performance.now() + 1500;  // keep showing the drop until the world agrees
-    sendMove(name, d.x, d.y);
+    // ...or shortly after the server answered: it may put the object elsewhere (ping-pong hangs
+    // the ball where the paddle can reach it)
+    sendMove(name, d.x, d.y).then(() => { d.until = Math.min(d.until, performance.now() + 300); });
   }
   canvas.addEventListener('pointerup', endDrag);
   canvas.addEventListener('pointercancel', endDrag);

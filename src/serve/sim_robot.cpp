@@ -50,6 +50,8 @@ void SimRobot::stop() noexcept {
 
 const sim::World* SimRobot::scene() const { return has_scene_ ? &world_ : nullptr; }
 
+const sim::ArmScene* SimRobot::arm_scene() const { return has_arm_ ? &arm_ : nullptr; }
+
 bool SimRobot::move_object(std::string_view object, sim::Vec2 position) {
   if (!task_->move_object(object, position)) return false;
   refresh_world();
@@ -63,6 +65,7 @@ bool SimRobot::unplug_motor(std::size_t motor) {
 }
 
 void SimRobot::refresh_world() {
+  has_arm_ = task_->arm_scene(arm_);
   const sim::World* scene = task_->scene();
   has_scene_ = scene != nullptr;
   if (!has_scene_) return;

@@ -30,6 +30,11 @@ json channels_to_json(const std::vector<RobotChannel>& channels, const std::vect
 }
 
 json point(sim::Vec2 p) { return json{{"x", p.x}, {"y", p.y}}; }
+json point(sim::Vec3 p) { return json{{"x", p.x}, {"y", p.y}, {"z", p.z}}; }
+
+json view_to_json(const sim::SceneView& view) {
+  return {{"x", view.centre.x}, {"y", view.centre.y}, {"radius", view.radius}};
+}
 
 constexpr double kRobotRadius = sim::kWheelbase / 2;  // px, as render_svg draws the body
 }  // namespace
@@ -66,6 +71,7 @@ json world_to_json(const sim::World& world, const sim::SceneView& view) {
   json trail = json::array();
   for (const sim::Vec2& p : world.trail) trail.push_back(json::array({p.x, p.y}));
   json w{
+      {"body", view.wheel_angles.empty() ? "differential" : "kiwi"},
       {"robot",
        {{"x", world.robot.position.x},
         {"y", world.robot.position.y},
@@ -80,7 +86,7 @@ json world_to_json(const sim::World& world, const sim::SceneView& view) {
       {"led", {{"r", world.outputs.led.r}, {"g", world.outputs.led.g}, {"b", world.outputs.led.b}}},
       {"buzzer", {{"tone_hz", world.outputs.buzzer.tone_hz}, {"volume", world.outputs.buzzer.volume}}},
       {"motors", world.outputs.motors},
-      {"view", {{"x", view.centre.x}, {"y", view.centre.y}, {"radius", view.radius}}},
+      {"view", view_to_json(view)},
   };
   if (world.target.present) {
     json t = point(world.target.position);
@@ -110,6 +116,49 @@ json world_to_json(const sim::World& world, const sim::SceneView& view) {
   w["plugged"] = std::move(plugged);
   w["draggable"] = view.draggable;
   return w;
+}
+
+json arm_to_json(const sim::ArmScene& arm, const sim::SceneView& view) {
+  const sim::ThingThreeConfig& c = arm.config;
+  json sonars = json::array();
+  for (std::size_t i = 0; i < arm.sonar.size(); ++i) {
+    sonars.push_back({{"yaw", sim::sonar_yaw(c, arm.joints[0], i)},
+                      {"height", c.sonar_height},
+                      {"half_width", c.sonar_beam_half_width},
+                      {"max_range", c.sonar_max_range},
+                      {"range", arm.sonar[i]}});
+  }
+  json waypoints = json::array();
+  for (const sim::Vec3& p : arm.waypoints) waypoints.push_back(point(p));
+  json pen = json::array();
+  for (const sim::Vec3& p : arm.pen) pen.push_back(json::array({p.x, p.y, p.z}));
+  json ball = nullptr;
+  if (arm.ball.present) {
+    ball = point(arm.ball.position);
+    ball["radius"] = arm.ball.radius;
+  }
+  json a{
+      {"joints", arm.joints},
+      {"base_height", c.base_height},
+      {"reach", c.upper_arm + c.forearm + c.hand},
+      {"shoulder", point(arm.points.shoulder)},
+      {"elbow", point(arm.points.elbow)},
+      {"wrist", point(arm.points.wrist)},
+      {"tool", point(arm.points.tool)},
+      {"sonars", std::move(sonars)},
+      {"ball", ball},
+      {"waypoints", std::move(waypoints)},
+      {"waypoint", optional_to_json(arm.waypoint)},
+      {"pen", std::move(pen)},
+  };
+  // The ball also at the top level, as in a world: what the page drags, seen from above.
+  return json{
+      {"body", "arm"},
+      {"arm", std::move(a)},
+      {"ball", std::move(ball)},
+      {"view", view_to_json(view)},
+      {"draggable", view.draggable},
+  };
 }
 
 }  // namespace fido::serve

@@ -278,7 +278,9 @@ struct TrainingSession::State {
   }
 
   void do_move(std::string_view object, sim::Vec2 p) {
-    if (robot->scene() == nullptr) throw CommandRefused("this robot has no world to edit");
+    if (robot->scene() == nullptr && robot->arm_scene() == nullptr) {
+      throw CommandRefused("this robot has no world to edit");
+    }
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
       throw std::invalid_argument("x and y must be finite numbers");
     }
@@ -346,10 +348,13 @@ struct TrainingSession::State {
     s.rate_hz = config.rate_hz;
 
     std::shared_ptr<const std::string> world;
-    const sim::World* scene = robot->scene();
-    if (scene && (world_changed || !publisher.has_world())) {
-      world = std::make_shared<const std::string>(
-          world_to_json(*scene, robot->scene_view()).dump());
+    if (world_changed || !publisher.has_world()) {
+      if (const sim::World* scene = robot->scene()) {
+        world = std::make_shared<const std::string>(
+            world_to_json(*scene, robot->scene_view()).dump());
+      } else if (const sim::ArmScene* arm = robot->arm_scene()) {
+        world = std::make_shared<const std::string>(arm_to_json(*arm, robot->scene_view()).dump());
+      }
       world_changed = false;
     }
     return publisher.publish(std::move(s), std::move(world));

@@ -89,6 +89,15 @@ void ThingThree::set_joints(const ArmJoints& joints) {
   reading_ = read(&noise_);
 }
 
+void ThingThree::place_ball(const ArmBall& ball) {
+  if (!std::isfinite(ball.position.x) || !std::isfinite(ball.position.y) ||
+      !std::isfinite(ball.position.z) || !std::isfinite(ball.radius) || ball.radius < 0.0) {
+    throw std::invalid_argument("ThingThree::place_ball: the ball's position or radius is not finite");
+  }
+  ball_ = ball;
+  reading_ = read(&noise_);
+}
+
 void ThingThree::step(std::span<const double> commands) {
   motors_.command(commands);  // validates first
   const std::size_t ticks = motors_.config().ticks_per_step;
@@ -116,10 +125,14 @@ std::size_t ThingThree::move_to(const ArmJoints& target) {
   return steps;
 }
 
+double sonar_yaw(const ThingThreeConfig& config, double base_yaw, std::size_t index) {
+  if (index > 1) throw std::out_of_range("Thing Three has no range sensor " + std::to_string(index));
+  return base_yaw + (index == 0 ? config.sonar_mount_yaw : -config.sonar_mount_yaw);
+}
+
 double ThingThree::sonar_range(std::size_t index) const {
-  if (index > 1) throw std::out_of_range("ThingThree::sonar_range: no sensor " + std::to_string(index));
+  const double axis = sonar_yaw(config_, joints_[0], index);
   if (!ball_.present) return config_.sonar_max_range;
-  const double axis = joints_[0] + (index == 0 ? config_.sonar_mount_yaw : -config_.sonar_mount_yaw);
   const Vec3 d = ball_.position - Vec3{0.0, 0.0, config_.sonar_height};
   const double off_axis = wrap_angle(std::atan2(d.y, d.x) - axis);
   const double range = norm(d) - ball_.radius;

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -36,9 +37,7 @@ constexpr int kPongEvaluationSteps = 40;
 std::array<ArmJoints, DrawSquareTask::kWaypoints> square_waypoints(const ThingThreeConfig& c) {
   std::array<ArmJoints, DrawSquareTask::kWaypoints> joints{};
   for (std::size_t i = 0; i < joints.size(); ++i) {
-    const Vec2 p = DrawSquareTask::corner(i);
-    const Vec3 pen{kSquareCentre + kSquareHalfSide * p.x, kSquareHalfSide * p.y, 0.0};
-    const auto solution = inverse_kinematics(c, pen, kPenDown);
+    const auto solution = inverse_kinematics(c, DrawSquareTask::pen_point(i), kPenDown);
     if (!solution) {
       throw std::invalid_argument("draw-square: ThingThreeConfig cannot reach waypoint " +
                                   std::to_string(i));
@@ -109,6 +108,8 @@ void DrawSquareTask::place(std::size_t waypoint) {
   robot_.set_joints(joints_.at(waypoint));
   waypoint_ = waypoint;
   correct_in_a_row_ = 0;
+  pen_path_[0] = waypoint;
+  pen_length_ = 1;
 }
 
 std::vector<double> DrawSquareTask::observe() const {
@@ -123,6 +124,11 @@ double DrawSquareTask::step(std::span<const double> action) {
   const bool correct = next == (waypoint_ + 1) % kWaypoints;
   robot_.move_to(joints_[next]);
   waypoint_ = next;
+  if (pen_length_ == kPenPath) {
+    std::copy(pen_path_.begin() + 1, pen_path_.end(), pen_path_.begin());
+    --pen_length_;
+  }
+  pen_path_[pen_length_++] = next;
   correct_in_a_row_ = correct ? correct_in_a_row_ + 1 : 0;
   if (correct_in_a_row_ == kWaypoints) {
     ++trials_;
@@ -213,6 +219,77 @@ bool PingPongTask::solved(const Learner& learner) const {
     }
     return false;
   });
+}
+
+// --- What the training page shows ---------------------------------------------------------------
+
+namespace {
+
+// The arm seen from above: the base at the centre, as far as the arm and its sonars reach.
+SceneView arm_view(const ThingThreeConfig& config, std::vector<std::string> draggable) {
+  SceneView view;
+  view.centre = {0.0, 0.0};
+  view.radius = config.upper_arm + config.forearm + config.hand + 40.0;
+  view.draggable = std::move(draggable);
+  return view;
+}
+
+}  // namespace
+
+Vec3 DrawSquareTask::pen_point(std::size_t waypoint) {
+  const Vec2 p = corner(waypoint);
+  return {kSquareCentre + kSquareHalfSide * p.x, kSquareHalfSide * p.y, 0.0};
+}
+
+bool DrawSquareTask::arm_scene(ArmScene& scene) const {
+  describe_arm(robot_, scene);
+  scene.waypoints.clear();
+  for (std::size_t i = 0; i < kWaypoints; ++i) scene.waypoints.push_back(pen_point(i));
+  scene.waypoint = waypoint_;
+  scene.pen.clear();
+  for (std::size_t i = 0; i < pen_length_; ++i) scene.pen.push_back(pen_point(pen_path_[i]));
+  return true;
+}
+
+SceneView DrawSquareTask::scene_view() const { return arm_view(config_, {}); }
+
+bool PingPongTask::arm_scene(ArmScene& scene) const {
+  describe_arm(robot_, scene);
+  scene.waypoints.clear();
+  scene.waypoint.reset();
+  scene.pen.clear();
+  return true;
+}
+
+SceneView PingPongTask::scene_view() const { return arm_view(config_, {"ball"}); }
+
+Vec3 PingPongTask::reachable_ball(Vec2 position) const {
+  if (!std::isfinite(position.x) || !std::isfinite(position.y)) {
+    throw std::invalid_argument("ping-pong move_object: the position is not finite");
+  }
+  const double yaw = std::clamp(std::atan2(position.y, position.x), -kMaxBallYaw, kMaxBallYaw);
+  const double reach = std::hypot(position.x, position.y);
+  // The stance's tool moves away from the base as the elbow straightens; a fine scan of the
+  // placements' elbow range finds the one whose reach is nearest.
+  constexpr int kScan = 240;
+  Vec3 best{};
+  double best_error = std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= kScan; ++i) {
+    const double elbow = kMinBallElbow + (kMaxBallElbow - kMinBallElbow) * i / kScan;
+    const Vec3 tool = forward_kinematics(config_, stance(yaw, elbow)).tool;
+    const double error = std::abs(std::hypot(tool.x, tool.y) - reach);
+    if (error < best_error) {
+      best_error = error;
+      best = tool;
+    }
+  }
+  return best;
+}
+
+bool PingPongTask::move_object(std::string_view object, Vec2 position) {
+  if (object != "ball") return false;
+  robot_.place_ball({reachable_ball(position), kPongBallRadius, true});
+  return true;
 }
 
 }  // namespace fido::sim

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "fido/sim/hardware_tasks.h"
+#include "fido/sim/sensors.h"
 #include "task_support.h"
 
 namespace fido::sim {
@@ -52,16 +53,31 @@ Pose draw_line_placement(Rng& rng) {
   return {{0.0, side * offset}, rng.uniform(-kMaxPlacementHeading, kMaxPlacementHeading)};
 }
 
-// The line is the x axis: s = y, progress = Δx.
-double line_reward(const Pose& before, const Pose& after) {
-  const double nearing = std::abs(before.position.y) - std::abs(after.position.y);
-  const double progress = after.position.x - before.position.x;
-  return 0.5 * nearing / kForwardSpeed + 0.5 * progress / kForwardSpeed;
+// Placements are drawn about the x axis; a person may move the line (move_object), so the reward
+// and the trial end read it from the world.
+constexpr Line kPlacementLine{{0.0, 0.0}, 0.0, true};
+
+// A step's displacement along the line.
+double line_progress(const Line& line, const Pose& before, const Pose& after) {
+  return dot(after.position - before.position, unit(line.direction));
+}
+
+double line_reward(const Line& line, const Pose& before, const Pose& after) {
+  const double nearing = std::abs(line_signed_distance(line, before.position)) -
+                         std::abs(line_signed_distance(line, after.position));
+  return 0.5 * nearing / kForwardSpeed + 0.5 * line_progress(line, before, after) / kForwardSpeed;
+}
+
+// Records a step in the trial window; true when the trial ends with it.
+bool record_line_step(TrialWindow& window, const Line& line, const Pose& before,
+                      const Pose& after) {
+  return window.record(line_signed_distance(line, after.position),
+                       line_progress(line, before, after));
 }
 
 ThingTwo line_robot(const ThingTwoConfig& config, std::uint64_t seed, bool limping) {
   ThingTwo robot(config, seed);
-  robot.world().line = {{0.0, 0.0}, 0.0, true};
+  robot.world().line = kPlacementLine;
   robot.world().trail_capacity = 200;
   if (limping) robot.motors().unplug(LineFollowingTask::kUnpluggedWheel);
   return robot;
@@ -198,7 +214,12 @@ void LineFollowingTask::reset(std::uint64_t seed) {
   start_trial();
 }
 
-void LineFollowingTask::start_trial() { place(draw_line_placement(rng_)); }
+void LineFollowingTask::start_trial() {
+  // A placement is drawn about the x axis and put beside the line where it is now.
+  const Pose local = draw_line_placement(rng_);
+  const Line& line = robot_.world().line;
+  place({line.point + rotate(local.position, line.direction), local.heading + line.direction});
+}
 
 void LineFollowingTask::place(const Pose& robot) {
   robot_.place(robot);
@@ -215,8 +236,9 @@ double LineFollowingTask::step(std::span<const double> action) {
   const Pose before = robot_.world().robot;
   robot_.step(wheels);
   const Pose& after = robot_.world().robot;
-  const double reward = line_reward(before, after);
-  if (window_.record(after.position.y, after.position.x - before.position.x)) {
+  const Line& line = robot_.world().line;
+  const double reward = line_reward(line, before, after);
+  if (record_line_step(window_, line, before, after)) {
     ++trials_;
     start_trial();
   }
@@ -227,6 +249,7 @@ bool LineFollowingTask::solved(const Learner& learner) const {
   return detail::enough_successes(kPlacements, kEvaluationSuccesses, [&](std::size_t i) {
     ThingTwo robot = robot_;
     robot.reseed_noise(kEvaluationSeed + 1 + i);
+    robot.world().line = kPlacementLine;  // wherever a person has moved the task's line
     robot.place(evaluation_[i]);
     TrialWindow window = line_window();
     for (int t = 0; t < kLineEvaluationSteps; ++t) {
@@ -235,8 +258,7 @@ bool LineFollowingTask::solved(const Learner& learner) const {
       detail::checked_action(learner.best_action(state), spec_, "best_action", wheels);
       const Pose before = robot.world().robot;
       robot.step(wheels);
-      const Pose& after = robot.world().robot;
-      if (window.record(after.position.y, after.position.x - before.position.x)) return true;
+      if (record_line_step(window, kPlacementLine, before, robot.world().robot)) return true;
     }
     return false;
   });
@@ -328,9 +350,21 @@ bool DriveStraightTask::unplug_motor(std::size_t motor) {
 }
 
 SceneView LineFollowingTask::scene_view() const {
-  SceneView view = detail::kiwi_view(robot_.world(), robot_.motors(), 250.0, {});
-  view.centre.y = 0.0;  // follow the robot along the line (the x axis)
+  const World& world = robot_.world();
+  SceneView view = detail::kiwi_view(world, robot_.motors(), 250.0, {"line"});
+  // follow the robot along the line: centre on its foot on the line
+  const Vec2 along = unit(world.line.direction);
+  view.centre = world.line.point + dot(world.robot.position - world.line.point, along) * along;
   return view;
+}
+
+bool LineFollowingTask::move_object(std::string_view object, Vec2 position) {
+  if (object != "line") return false;
+  if (!std::isfinite(position.x) || !std::isfinite(position.y)) {
+    throw std::invalid_argument(spec_.name + " move_object: the position is not finite");
+  }
+  robot_.world().line.point = position;
+  return true;
 }
 
 bool LineFollowingTask::unplug_motor(std::size_t motor) {

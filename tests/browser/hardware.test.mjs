@@ -1,9 +1,12 @@
 // The training page in a real browser for the paper's hardware tasks (docs/hardware-tasks.md):
-// Thing Two's kiwi body, its ball and its unplug buttons in fetch, and the bar view of a task
-// with no world (draw-square). tests/browser/run.sh starts the servers. Env:
+// Thing Two's kiwi body, its ball and its unplug buttons in fetch, its draggable line in
+// line-following, and Thing Three's arm from above and from the side in draw-square and
+// ping-pong. tests/browser/run.sh starts the servers. Env:
 //   FIDO_URL         a `fido serve --task fetch --mode paused --actions-per-reward 1` (required)
-//   FIDO_BARS_URL    a `fido serve --task draw-square --mode paused` (required)
-//   FIDO_TOKEN       both servers' access token (required)
+//   FIDO_SQUARE_URL  a `fido serve --task draw-square --mode paused --actions-per-reward 1` (required)
+//   FIDO_PONG_URL    a `fido serve --task ping-pong --mode paused` (required)
+//   FIDO_LINE_URL    a `fido serve --task line-following --mode paused` (required)
+//   FIDO_TOKEN       the servers' access token (required)
 //   FIDO_ARTIFACTS   where screenshots go (default tests/browser/artifacts/)
 //   FIDO_CHROMIUM    the browser (default /usr/bin/chromium)
 //   FIDO_WEB_DIR     for working on the page without rebuilding fido: serve web/ from this folder
@@ -17,11 +20,14 @@ import { chromium } from 'playwright-core';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const base = (process.env.FIDO_URL || '').replace(/\/$/, '');
-const barsBase = (process.env.FIDO_BARS_URL || '').replace(/\/$/, '');
+const url = (name) => (process.env[name] || '').replace(/\/$/, '');
+const squareBase = url('FIDO_SQUARE_URL'), pongBase = url('FIDO_PONG_URL'), lineBase = url('FIDO_LINE_URL');
 const token = process.env.FIDO_TOKEN || '';
 const artifacts = process.env.FIDO_ARTIFACTS || path.join(here, 'artifacts');
 const webDir = process.env.FIDO_WEB_DIR || '';
-if (!base || !barsBase || !token) throw new Error('set FIDO_URL, FIDO_BARS_URL and FIDO_TOKEN (tests/browser/run.sh does)');
+if (!base || !squareBase || !pongBase || !lineBase || !token) {
+  throw new Error('set FIDO_URL, FIDO_SQUARE_URL, FIDO_PONG_URL, FIDO_LINE_URL and FIDO_TOKEN (tests/browser/run.sh does)');
+}
 fs.mkdirSync(artifacts, { recursive: true });
 
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
@@ -41,8 +47,8 @@ async function status(server = base) {
   assert.equal(r.code, 200, 'GET /api/status: ' + r.text);
   return r.json;
 }
-async function worldNow() {
-  const r = await api(base, 'GET', '/api/world');
+async function worldNow(server = base) {
+  const r = await api(server, 'GET', '/api/world');
   assert.equal(r.code, 200, 'GET /api/world: ' + r.text);
   return r.json;
 }
@@ -56,8 +62,8 @@ async function waitFor(what, probe, timeoutMs = 5000, everyMs = 50) {
     await sleep(everyMs);
   }
 }
-const statusWhere = (what, pred, timeoutMs) =>
-  waitFor(what, async () => { const s = await status(); return pred(s) ? s : false; }, timeoutMs);
+const statusWhere = (what, pred, timeoutMs, server = base) =>
+  waitFor(what, async () => { const s = await status(server); return pred(s) ? s : false; }, timeoutMs);
 
 let browser;
 const pageErrors = [];
@@ -99,6 +105,7 @@ const canvasColour = (p, x, y, out = 0, angle = 0) => p.evaluate(([x, y, out, an
   return sum.map((v) => Math.round(v / 9));
 }, [x, y, out, angle]);
 const dark = ([r, g, b]) => Math.max(r, g, b) < 70;
+const blue = ([r, g, b]) => b > 120 && r < 60 && g < 110;
 const orange = ([r, g, b]) => r > 200 && g > 80 && g < 170 && b < 60;
 
 // The on-screen radius of the robot's body, in CSS px, as the page draws it.
@@ -145,7 +152,7 @@ test('fetch: the canvas draws the kiwi body with its three wheels, and the ball'
   assert.ok(w.ball, 'fetch has a ball');
   await page.waitForFunction(() => document.getElementById('world').dataset.wheels === '3', null, { timeout: 3000 });
   const drawn = await page.evaluate(() => ({ ...document.getElementById('world').dataset }));
-  assert.deepEqual(drawn, { body: 'kiwi', wheels: '3', wheelsUnplugged: '0', ball: '1', target: '0' });
+  assert.deepEqual(drawn, { body: 'kiwi', wheels: '3', wheelsUnplugged: '0', ball: '1', target: '0', sonars: '0', waypoints: '0' });
 
   await sleep(300);  // the view glides into place
   const cols = await wheelColours(page, w);
@@ -234,23 +241,117 @@ test('Reset plugs the motors back in', async () => {
   await page.waitForFunction(() => document.getElementById('world').dataset.wheelsUnplugged === '0', null, { timeout: 3000 });
 });
 
-test('draw-square (no world): the bar view, no canvas, no unplug buttons', async () => {
-  // the page asks for the world once, and a 404 says there is none
-  const p = await openPage(barsBase, [/^404 GET \S+\/api\/world$/, /^console: Failed to load resource: .* 404/]);
-  await p.waitForSelector('#robot-view', { state: 'visible', timeout: 5000 });
-  const st = await status(barsBase);
+// Drags from world point `from` (the page's view from above) by (dx, dy) CSS px; returns the
+// page's px per world px.
+async function drag(p, from, dx, dy) {
+  const geo = await p.evaluate(([x, y]) => {
+    const a = window.fidoToClient(x, y), b = window.fidoToClient(x + 100, y);
+    return { a, scale: (b.x - a.x) / 100 };
+  }, [from.x, from.y]);
+  await p.mouse.move(geo.a.x, geo.a.y);
+  await p.mouse.down();
+  await p.mouse.move(geo.a.x + dx, geo.a.y + dy, { steps: 8 });
+  await p.mouse.up();
+  return geo.scale;
+}
+
+const drawnNow = (p) => p.evaluate(() => ({ ...document.getElementById('world').dataset }));
+
+test('draw-square: the arm from above and from the side, the square, and training by hand', async () => {
+  const p = await openPage(squareBase);
+  await p.waitForFunction(() => document.getElementById('world').dataset.body === 'arm', null, { timeout: 5000 });
+  const st = await status(squareBase);
   assert.equal(st.task, 'draw-square');
-  assert.equal((await api(barsBase, 'GET', '/api/world')).code, 404);
-  assert.equal(await p.isVisible('#world'), false, 'the scene canvas is hidden');
-  assert.equal(await p.locator('.world-panel canvas:visible').count(), 0);
-  assert.equal(await p.isVisible('#unplug-row'), false);
-  assert.equal(await p.isVisible('#drag-hint'), false);
-  const names = await p.$$eval('#robot-view .io-row', (rs) => rs.map((r) => r.dataset.name));
-  assert.deepEqual(names, [...st.sensors, ...st.actuators].map((d) => d.name));
-  assert.ok(names.length >= 3 && names.length <= 4, 'three or four bars: ' + names);
-  assert.ok(await p.evaluate(() => document.documentElement.scrollWidth <= document.documentElement.clientWidth), 'no sideways scroll');
+  assert.equal(await p.isVisible('#world'), true, 'the arm is drawn');
+  assert.equal(await p.isVisible('#robot-view'), false, 'not the bar view');
+  assert.equal(await p.isVisible('.outputs-panel'), false, 'no LED, buzzer or wheels to show');
+  assert.equal(await p.isVisible('#unplug-row'), false, 'the arm has no motor to unplug');
+  assert.equal(await p.isVisible('#drag-hint'), false, 'nothing to drag');
+  const w = await worldNow(squareBase);
+  assert.equal(w.body, 'arm');
+  const d = await drawnNow(p);
+  assert.equal(d.sonars, '2');
+  assert.equal(d.waypoints, '4');
+  assert.equal(d.ball, '0');
+  await sleep(300);  // the view glides into place
+  // the pen sits on its waypoint, drawn blue from above; the base at the origin is outlined dark
+  const pen = w.arm.tool;
+  assert.ok(blue(await canvasColour(p, pen.x, pen.y)), 'the pen is drawn at its waypoint: ' + (await canvasColour(p, pen.x, pen.y)));
+  // the side view is the other half of the canvas: something is drawn there, not just background
+  const side = await p.evaluate(() => {
+    const c = document.getElementById('world');
+    const data = c.getContext('2d').getImageData(0, c.height / 2, c.width, c.height / 2).data;
+    let dark = 0;
+    for (let i = 0; i < data.length; i += 4) if (Math.max(data[i], data[i + 1], data[i + 2]) < 80) dark++;
+    return dark;
+  });
+  assert.ok(side > 500, 'the side view draws the links: ' + side + ' dark pixels');
+  // three rewards by hand count, and the pen moves between waypoints as the arm acts
+  await p.click('#mode-train');
+  await statusWhere('train mode', (s) => s.mode === 'train', 5000, squareBase);
+  for (let i = 1; i <= 3; i++) {
+    await statusWhere('waiting for reward', (s) => s.waiting_for_reward === true, 5000, squareBase);
+    await p.click(i === 2 ? '#bad' : '#good');
+    await statusWhere(`reward ${i} counted`, (s) => s.rewards >= i, 5000, squareBase);
+  }
+  const w1 = await worldNow(squareBase);
+  assert.ok(w1.arm.pen.length >= 2, 'the pen has drawn: ' + JSON.stringify(w1.arm.pen));
+  await sleep(300);
   await p.evaluate(() => window.scrollTo(0, 0));
   await p.screenshot({ path: path.join(artifacts, 'draw-square-page-phone.png') });
+  await p.setViewportSize({ width: 1200, height: 800 });
+  await sleep(400);
+  await p.screenshot({ path: path.join(artifacts, 'draw-square-page-wide.png') });
+  await p.context().close();
+});
+
+test('ping-pong: the ball and the sonar beams are drawn, and the ball can be dragged where the paddle reaches', async () => {
+  const p = await openPage(pongBase);
+  await p.waitForFunction(() => document.getElementById('world').dataset.ball === '1', null, { timeout: 5000 });
+  const d = await drawnNow(p);
+  assert.equal(d.body, 'arm');
+  assert.equal(d.sonars, '2');
+  assert.equal(d.waypoints, '0');
+  assert.match(await p.textContent('#drag-hint'), /ball/);
+  const w0 = await worldNow(pongBase);
+  assert.deepEqual(w0.draggable, ['ball']);
+  await sleep(300);
+  const b = w0.ball;
+  assert.ok(orange(await canvasColour(p, b.x, b.y, 3, -Math.PI / 4)), 'the ball is orange from above');
+  // drag it 60 px across the arm's front (screen down is world y down): the server hangs it at
+  // the reachable place nearest the drop, so it moves that way, though not exactly to the drop
+  const down = b.y > 0 ? 60 : -60;
+  const scale = await drag(p, b, 0, down);
+  const w1 = await waitFor('the ball to move', async () => {
+    const w = await worldNow(pongBase);
+    return Math.abs(w.ball.y - b.y) > 20 / scale ? w : false;
+  });
+  assert.equal(Math.sign(w1.ball.y - b.y), -Math.sign(down), 'it moved the way it was dragged');
+  assert.deepEqual(w1.arm.ball, w1.ball, 'the arm sees the same ball');
+  await sleep(300);
+  await p.evaluate(() => window.scrollTo(0, 0));
+  await p.screenshot({ path: path.join(artifacts, 'ping-pong-page-phone.png') });
+  await p.context().close();
+});
+
+test('line-following: the line can be dragged, and the world moves it', async () => {
+  const p = await openPage(lineBase);
+  await p.waitForFunction(() => document.getElementById('world').dataset.body === 'kiwi', null, { timeout: 5000 });
+  assert.match(await p.textContent('#drag-hint'), /line/);
+  const w0 = await worldNow(lineBase);
+  assert.deepEqual(w0.draggable, ['line']);
+  await sleep(300);
+  // grab the line away from the robot, where only the line is, and drag it 40 px up the screen
+  const grab = { x: w0.robot.x + 150, y: w0.line.y };
+  const scale = await drag(p, grab, 0, -40);
+  const want = w0.line.y + 40 / scale;
+  const w1 = await waitFor('the line to move to y ' + want, async () => {
+    const w = await worldNow(lineBase);
+    return Math.abs(w.line.y - want) <= 2 / scale + 1 ? w : false;
+  });
+  assert.equal(w1.line.direction, w0.line.direction, 'its direction is kept');
+  await sleep(300);
+  await p.screenshot({ path: path.join(artifacts, 'line-following-page-phone.png') });
   await p.context().close();
 });
 

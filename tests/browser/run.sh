@@ -7,7 +7,8 @@
 #                   examples/robots/line_robot.py, and tests/robots/bad_robot.py --mode silent
 #                   --after 1 (it never answers an act) for the fault banner;
 #   hardware.test.mjs  the paper's hardware tasks in the simulator: fetch (Thing Two's kiwi
-#                   body, its ball, the unplug buttons) and draw-square (no world: the bar view).
+#                   body, its ball, the unplug buttons), line-following (its draggable line),
+#                   draw-square and ping-pong (Thing Three's arm, from above and the side).
 # All run, one after the other; the exit status is non-zero when any failed. Run from
 # anywhere; screenshots go to $FIDO_ARTIFACTS (default tests/browser/artifacts/).
 set -euo pipefail
@@ -112,17 +113,27 @@ FIDO_URL="http://127.0.0.1:$line_port" FIDO_FAULT_URL="http://127.0.0.1:$bad_por
 stop_server "$line_pid"
 stop_server "$bad_pid"
 
-# 3. The hardware tasks: Thing Two fetching its ball, and a task with no world to draw.
+# 3. The hardware tasks: Thing Two fetching its ball and following its line, Thing Three's arm
+#    drawing its square and playing ping-pong.
 start_server "$tmp/fetch.log" --robot sim --task fetch \
   --model "$tmp/fetch.fido" --actions-per-reward 1 --mode paused --seed 1 || exit 1
 fetch_port="$port"
 fetch_pid="$server_pid"
 start_server "$tmp/square.log" --robot sim --task draw-square \
-  --model "$tmp/square.fido" --mode paused --seed 1 || exit 1
+  --model "$tmp/square.fido" --actions-per-reward 1 --mode paused --seed 1 || exit 1
 square_port="$port"
 square_pid="$server_pid"
-FIDO_URL="http://127.0.0.1:$fetch_port" FIDO_BARS_URL="http://127.0.0.1:$square_port" \
-  run_suite "the hardware tasks'" hardware.test.mjs "$tmp/fetch.log" "$tmp/square.log"
-stop_server "$fetch_pid"
-stop_server "$square_pid"
+start_server "$tmp/pong.log" --robot sim --task ping-pong \
+  --model "$tmp/pong.fido" --mode paused --seed 1 || exit 1
+pong_port="$port"
+pong_pid="$server_pid"
+start_server "$tmp/line-following.log" --robot sim --task line-following \
+  --model "$tmp/line-following.fido" --mode paused --seed 1 || exit 1
+line_following_port="$port"
+line_following_pid="$server_pid"
+FIDO_URL="http://127.0.0.1:$fetch_port" FIDO_SQUARE_URL="http://127.0.0.1:$square_port" \
+  FIDO_PONG_URL="http://127.0.0.1:$pong_port" FIDO_LINE_URL="http://127.0.0.1:$line_following_port" \
+  run_suite "the hardware tasks'" hardware.test.mjs "$tmp/fetch.log" "$tmp/square.log" \
+  "$tmp/pong.log" "$tmp/line-following.log"
+for pid in "$fetch_pid" "$square_pid" "$pong_pid" "$line_following_pid"; do stop_server "$pid"; done
 exit "$status"

@@ -3,6 +3,7 @@
 #include "fido/serve/training_session.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include <chrono>
@@ -643,11 +644,58 @@ TEST(TrainingSessionSim, RobotsWithoutMotorsToUnplugRefuse) {
   TrainingSession drive(std::make_unique<SimRobot>("drive", 1), frozen(Mode::paused));
   EXPECT_THROW(drive.unplug_motor(1), CommandRefused);
   TrainingSession arm(std::make_unique<SimRobot>("draw-square", 1), frozen(Mode::paused));
-  EXPECT_EQ(arm.world_json(), nullptr);  // the arm has no world to draw: the page shows bars
   EXPECT_THROW(arm.unplug_motor(1), CommandRefused);
   RobotLog log;
   TrainingSession real(std::make_unique<ScriptedRobot>(log), frozen(Mode::paused));
   EXPECT_THROW(real.unplug_motor(1), CommandRefused);
+}
+
+// Thing Three has no World: its snapshot is the arm's ("body": "arm"), and the ping-pong ball is
+// dragged in it as a world's ball is.
+TEST(TrainingSessionSim, TheArmTasksPublishTheArm) {
+  TrainingSession square(std::make_unique<SimRobot>("draw-square", 1), frozen(Mode::paused));
+  ASSERT_TRUE(square.world_json());
+  const nlohmann::json w = nlohmann::json::parse(*square.world_json());
+  EXPECT_EQ(w.at("body"), "arm");
+  const nlohmann::json& a = w.at("arm");
+  EXPECT_EQ(a.at("joints").size(), 5u);
+  EXPECT_EQ(a.at("waypoints").size(), 4u);
+  EXPECT_EQ(a.at("waypoints")[0], (nlohmann::json{{"x", 130.0}, {"y", -40.0}, {"z", 0.0}}));
+  EXPECT_TRUE(a.at("waypoint").is_number());
+  EXPECT_EQ(a.at("pen").size(), 1u);
+  EXPECT_EQ(a.at("reach"), 300.0);
+  EXPECT_EQ(a.at("base_height"), 80.0);
+  ASSERT_EQ(a.at("sonars").size(), 2u);
+  for (const char* key : {"yaw", "height", "half_width", "max_range", "range"}) {
+    EXPECT_TRUE(a.at("sonars")[0].at(key).is_number()) << key;
+  }
+  // The pen is at a waypoint, on the table.
+  EXPECT_NEAR(a.at("tool").at("z").get<double>(), 0.0, 1e-6);
+  EXPECT_TRUE(a.at("ball").is_null());
+  EXPECT_TRUE(w.at("draggable").empty());
+  EXPECT_THROW(square.move_object("ball", {150.0, 0.0}), CommandRefused);
+  EXPECT_THROW(square.unplug_motor(1), CommandRefused);
+
+  TrainingSession pong(std::make_unique<SimRobot>("ping-pong", 1), frozen(Mode::paused));
+  nlohmann::json p = nlohmann::json::parse(*pong.world_json());
+  EXPECT_EQ(p.at("draggable"), nlohmann::json::array({"ball"}));
+  EXPECT_EQ(p.at("ball"), p.at("arm").at("ball"));
+  EXPECT_TRUE(p.at("arm").at("waypoint").is_null());
+  pong.move_object("ball", {180.0, 0.0});
+  p = nlohmann::json::parse(*pong.world_json());
+  EXPECT_NEAR(p.at("ball").at("y").get<double>(), 0.0, 1e-9);
+  EXPECT_GT(p.at("ball").at("x").get<double>(), 100.0);
+}
+
+TEST(TrainingSessionSim, TheLineOfLineFollowingCanBeDragged) {
+  TrainingSession session(std::make_unique<SimRobot>("line-following", 1), frozen(Mode::paused));
+  nlohmann::json w = nlohmann::json::parse(*session.world_json());
+  EXPECT_EQ(w.at("body"), "kiwi");
+  EXPECT_EQ(w.at("draggable"), nlohmann::json::array({"line"}));
+  session.move_object("line", {0.0, 150.0});
+  w = nlohmann::json::parse(*session.world_json());
+  EXPECT_EQ(w.at("line").at("y"), 150.0);
+  EXPECT_EQ(w.at("view").at("y"), 150.0);  // the view follows the line
 }
 
 TEST(TrainingSessionSim, UnknownTasksAreRefused) {

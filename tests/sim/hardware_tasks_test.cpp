@@ -453,6 +453,12 @@ TEST(HardwareTaskScenes, ThingOneAndTwoShowTheirWorldThingThreeHasNone) {
     auto task = make_task(name);
     EXPECT_EQ(task->scene(), nullptr) << name;
     EXPECT_FALSE(task->unplug_motor(0)) << name;
+    ArmScene arm;
+    EXPECT_TRUE(task->arm_scene(arm)) << name;
+  }
+  for (const char* name : {"stay-still", "fetch", "flash", "line"}) {
+    ArmScene arm;
+    EXPECT_FALSE(make_task(name)->arm_scene(arm)) << name;
   }
   // The limping robot starts with wheel 1 unplugged; the healthy one with every wheel.
   auto limping = make_task("limping-line-following");
@@ -479,8 +485,132 @@ TEST(HardwareTaskScenes, TheTargetAndTheBallCanBeDraggedAndNothingElse) {
 
   auto line = make_task("line-following");
   line->reset(3);
-  EXPECT_TRUE(line->scene_view().draggable.empty());  // the taskmaster's line is the x axis
-  EXPECT_FALSE(line->move_object("line", {0.0, 10.0}));
+  EXPECT_EQ(line->scene_view().draggable, (std::vector<std::string>{"line"}));
+  EXPECT_FALSE(line->move_object("ball", {0.0, 10.0}));
+  EXPECT_THROW(line->move_object("line", {0.0, INFINITY}), std::invalid_argument);
+}
+
+// A moved line is the taskmaster's line: the reward, the trial end and the next placement follow
+// it, and the view centres on the robot's foot on it. The solved predicate keeps its own line.
+TEST(HardwareTaskScenes, TheLineCanBeMovedAndTheRewardFollowsIt) {
+  LineFollowingTask task(LineFollowingTask::Variant::healthy);
+  task.reset(3);
+  task.place({{0.0, 200.0}, 0.0});  // on the line once it is moved to y = 200
+  ASSERT_TRUE(task.move_object("line", {-500.0, 200.0}));
+  EXPECT_EQ(task.scene()->line.point.y, 200.0);
+  EXPECT_EQ(task.scene()->line.direction, 0.0);
+  EXPECT_EQ(task.scene_view().centre.y, 200.0);
+  EXPECT_EQ(task.robot().exact_reading().line, 0);  // the sensor sees it under the robot
+  // Driving straight ahead along the moved line: the reward measures from it, not from y = 0.
+  const double reward = task.step(std::vector<double>{0.0, -1.0, 1.0});
+  const Pose after = task.robot().world().robot;
+  EXPECT_NEAR(reward, 0.5 * -std::abs(after.position.y - 200.0) / 34.64101615137754 +
+                          0.5 * after.position.x / 34.64101615137754,
+              1e-9);
+  EXPECT_GT(reward, 0.3);
+  // Staying on it ends the trial within the window's 10 steps, and the next placement is beside
+  // the moved line: 20-60 px from it, heading within 0.3 rad of its direction.
+  const std::uint64_t trials = task.trials_completed();
+  for (int i = 0; i < 10 && task.trials_completed() == trials; ++i) {
+    task.step(std::vector<double>{0.0, -1.0, 1.0});
+  }
+  ASSERT_EQ(task.trials_completed(), trials + 1);
+  const Pose placed = task.robot().world().robot;
+  EXPECT_GE(std::abs(placed.position.y - 200.0), 20.0 - 1e-9);
+  EXPECT_LE(std::abs(placed.position.y - 200.0), 60.0 + 1e-9);
+  EXPECT_LE(std::abs(placed.heading), 0.3 + 1e-9);
+}
+
+TEST(HardwareTaskScenes, MovingTheLineChangesNeitherTheBenchmarkNorTheSolvedPredicate) {
+  // The predicate judges on its own line: the perfect policy passes with the task's line moved.
+  LineFollowingTask moved(LineFollowingTask::Variant::healthy), kept(LineFollowingTask::Variant::healthy);
+  moved.reset(5);
+  kept.reset(5);
+  ASSERT_TRUE(moved.move_object("line", {0.0, 400.0}));
+  EXPECT_TRUE(moved.solved(line_perfect(moved)));
+  EXPECT_EQ(moved.solved(line_perfect(moved)), kept.solved(line_perfect(kept)));
+  // Untouched, the line is the x axis: the reward is the y-and-x form docs/hardware-tasks.md gives.
+  const Pose before = kept.robot().world().robot;
+  const double r = kept.step(std::vector<double>{0.3, -0.8, 0.6});
+  const Pose after = kept.robot().world().robot;
+  EXPECT_EQ(r, 0.5 * (std::abs(before.position.y) - std::abs(after.position.y)) / 34.64101615137754 +
+                   0.5 * (after.position.x - before.position.x) / 34.64101615137754);
+}
+
+TEST(HardwareTaskScenes, DrawSquareShowsTheArmTheSquareAndThePensPath) {
+  DrawSquareTask task;
+  task.reset(3);
+  task.place(0);
+  ArmScene scene;
+  ASSERT_TRUE(task.arm_scene(scene));
+  ASSERT_EQ(scene.waypoints.size(), 4u);
+  EXPECT_EQ(scene.waypoint, std::optional<std::size_t>(0));
+  // The corners are the 80 px square 170 px ahead of the base, on the table, counter-clockwise.
+  EXPECT_EQ(scene.waypoints[0], (Vec3{130.0, -40.0, 0.0}));
+  EXPECT_EQ(scene.waypoints[2], (Vec3{210.0, 40.0, 0.0}));
+  // The pen is at waypoint 0: the tool point on the table at that corner.
+  EXPECT_NEAR(norm(scene.points.tool - scene.waypoints[0]), 0.0, 1e-6);
+  EXPECT_EQ(scene.points.tool, forward_kinematics(scene.config, scene.joints).tool);
+  EXPECT_FALSE(scene.ball.present);
+  ASSERT_EQ(scene.pen.size(), 1u);
+  // Three strokes: 0 -> 1 -> 2 -> 0; the path keeps the newest kPenPath waypoints.
+  for (const Vec2 p : {DrawSquareTask::corner(1), DrawSquareTask::corner(2), DrawSquareTask::corner(0)}) {
+    task.step(std::vector<double>{p.x, p.y});
+  }
+  ASSERT_TRUE(task.arm_scene(scene));
+  EXPECT_EQ(scene.pen, (std::vector<Vec3>{scene.waypoints[0], scene.waypoints[1], scene.waypoints[2],
+                                         scene.waypoints[0]}));
+  EXPECT_EQ(scene.waypoint, std::optional<std::size_t>(0));
+  for (int i = 0; i < 20; ++i) {
+    const Vec2 p = DrawSquareTask::corner((task.waypoint() + 1) % 4);
+    task.step(std::vector<double>{p.x, p.y});
+  }
+  ASSERT_TRUE(task.arm_scene(scene));
+  EXPECT_EQ(scene.pen.size(), DrawSquareTask::kPenPath);
+  EXPECT_EQ(scene.pen.back(), scene.waypoints[task.waypoint()]);
+  EXPECT_TRUE(task.scene_view().draggable.empty());
+  EXPECT_FALSE(task.move_object("ball", {100.0, 0.0}));
+}
+
+TEST(HardwareTaskScenes, PingPongShowsTheBallAndTheSonarsAndADraggedBallStaysReachable) {
+  PingPongTask task;
+  task.reset(3);
+  ArmScene scene;
+  ASSERT_TRUE(task.arm_scene(scene));
+  EXPECT_TRUE(scene.ball.present);
+  EXPECT_TRUE(scene.waypoints.empty());
+  EXPECT_FALSE(scene.waypoint.has_value());
+  EXPECT_EQ(scene.sonar, task.robot().reading().sonar);
+  EXPECT_EQ(task.scene_view().draggable, (std::vector<std::string>{"ball"}));
+  EXPECT_EQ(task.scene_view().centre, (Vec2{0.0, 0.0}));
+  EXPECT_EQ(task.scene_view().radius, 120.0 + 120.0 + 60.0 + 40.0);
+
+  // Dragged straight ahead of the base at the stance's middle reach: the ball hangs at yaw 0,
+  // where the stance with some elbow in the placements' range puts the paddle.
+  const Vec3 home = forward_kinematics(scene.config, PingPongTask::stance(0.0, -0.8)).tool;
+  ASSERT_TRUE(task.move_object("ball", {std::hypot(home.x, home.y), 0.0}));
+  ASSERT_TRUE(task.arm_scene(scene));
+  EXPECT_NEAR(scene.ball.position.y, 0.0, 1e-9);
+  EXPECT_NEAR(norm(scene.ball.position - home), 0.0, 2.0);
+  // The sonars read the moved ball at once (noise aside), and the reward measures to it.
+  EXPECT_NEAR(scene.sonar[0], task.robot().sonar_range(0), 4 * scene.config.sonar_noise + 1e-9);
+  EXPECT_NEAR(task.distance(), norm(scene.ball.position - task.robot().points().tool), 1e-9);
+  // Far away or behind the base, it still lands on a placement the paddle can reach.
+  for (const Vec2 p : {Vec2{5000.0, 3000.0}, Vec2{-10.0, -1.0}, Vec2{0.0, 0.0}, Vec2{-300.0, 0.0}}) {
+    ASSERT_TRUE(task.move_object("ball", p));
+    const Vec3 ball = task.robot().ball().position;
+    bool reachable = false;
+    for (double elbow = -1.4; elbow <= -0.2 + 1e-9; elbow += 0.005) {
+      const double yaw = std::atan2(ball.y, ball.x);
+      if (norm(forward_kinematics(scene.config, PingPongTask::stance(yaw, elbow)).tool - ball) < 2.0) {
+        reachable = true;
+      }
+    }
+    EXPECT_TRUE(reachable) << p.x << ", " << p.y;
+    EXPECT_LE(std::abs(std::atan2(ball.y, ball.x)), 2.5 + 1e-9);
+  }
+  EXPECT_THROW(task.move_object("ball", {NAN, 0.0}), std::invalid_argument);
+  EXPECT_FALSE(task.move_object("target", {0.0, 0.0}));
 }
 
 TEST(HardwareTaskScenes, AnUnpluggedWheelDrivesNothingUntilTheNextReset) {

@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "fido/sim/arm_scene.h"
 #include "fido/sim/geometry.h"
 #include "fido/sim/task.h"
 
@@ -75,11 +76,13 @@ class Robot {
 
   // The simulated world to draw, or nullptr for a robot without one (the default).
   virtual const sim::World* scene() const { return nullptr; }
+  // The simulated arm to draw instead of a world (Thing Three's tasks), or nullptr (the default).
+  virtual const sim::ArmScene* arm_scene() const { return nullptr; }
   // The simulator's task ("drive"); empty for a robot that is not simulated.
   virtual std::string scene_name() const { return {}; }
-  // The region of scene() worth showing.
+  // The region of scene() (or of arm_scene(), from above) worth showing.
   virtual sim::SceneView scene_view() const { return {}; }
-  // Moves a world object ("target") to `position`; false when there is no such object (the
+  // Moves a world object ("target", "ball", "line") to `position`; false when there is no such object (the
   // default). Throws std::invalid_argument for a non-finite position.
   virtual bool move_object(std::string_view object, sim::Vec2 position) {
     (void)object;

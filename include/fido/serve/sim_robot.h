@@ -36,10 +36,12 @@ class SimRobot final : public Robot {
   // The task's world now, with the beacon placed on the target in the tasks that have one (the
   // robot's bearing sensor reads it); nullptr for a task without a world to draw.
   const sim::World* scene() const override;
+  // Thing Three's tasks: the arm now; nullptr for the others.
+  const sim::ArmScene* arm_scene() const override;
   std::string scene_name() const override { return spec_task_; }
   sim::SceneView scene_view() const override { return task_->scene_view(); }
-  // Moves "target" or "beacon" (the same point here) to `position`. Returns false when this task
-  // has no such object. Throws std::invalid_argument for a non-finite position.
+  // Moves one of scene_view().draggable ("target" and "beacon" are the same point here) to
+  // `position`. Returns false when this task has no such object. Throws std::invalid_argument for a non-finite position.
   bool move_object(std::string_view object, sim::Vec2 position) override;
   bool unplug_motor(std::size_t motor) override;
 
@@ -52,6 +54,8 @@ class SimRobot final : public Robot {
   std::uint64_t seed_;
   sim::World world_;
   bool has_scene_ = false;
+  sim::ArmScene arm_;
+  bool has_arm_ = false;
   std::optional<double> last_reward_;
 };
 

@@ -19,6 +19,7 @@
 
 #include "fido/learner.h"
 #include "fido/rng.h"
+#include "fido/sim/arm_scene.h"
 #include "fido/sim/benchmark_tasks.h"
 #include "fido/sim/geometry.h"
 #include "fido/sim/task.h"
@@ -175,6 +176,9 @@ class LineFollowingTask final : public Task {
   const ThingTwo& robot() const { return robot_; }
   const World* scene() const override { return &robot_.world(); }
   SceneView scene_view() const override;
+  // "line": moves the line, mid-trial, to pass through `position` (its direction kept); the
+  // reward and the trial end follow it. Placements and the solved predicate keep the x axis.
+  bool move_object(std::string_view object, Vec2 position) override;
   bool unplug_motor(std::size_t motor) override;
   // Starts a trial with the robot placed by hand (the window starts empty).
   void place(const Pose& robot);
@@ -259,10 +263,17 @@ class DrawSquareTask final : public Task {
   // Waypoint i's joints and its pen position in the square's frame.
   const ArmJoints& waypoint_joints(std::size_t i) const { return joints_.at(i); }
   static Vec2 corner(std::size_t i);
+  // Waypoint i's pen position on the table (px, world frame).
+  static Vec3 pen_point(std::size_t i);
   // The waypoint nearest to an action (a point in the square's frame).
   static std::size_t nearest_waypoint(Vec2 point);
   // Moves the arm to waypoint i by hand, outside any trial.
   void place(std::size_t waypoint);
+
+  // The arm, the square's corners and the pen's last kPenPath waypoints (the current one last).
+  static constexpr std::size_t kPenPath = 9;
+  bool arm_scene(ArmScene& scene) const override;
+  SceneView scene_view() const override;
 
  private:
   ThingThreeConfig config_;
@@ -271,6 +282,8 @@ class DrawSquareTask final : public Task {
   ThingThree robot_;
   Rng rng_;
   std::size_t waypoint_ = 0;
+  std::array<std::size_t, kPenPath> pen_path_{};  // oldest first
+  std::size_t pen_length_ = 0;
   std::size_t correct_in_a_row_ = 0;
   std::uint64_t trials_ = 0;
 };
@@ -299,6 +312,16 @@ class PingPongTask final : public Task {
   // Starts a trial with the arm and the ball placed by hand.
   void place(double yaw, double elbow, Vec3 ball);
   double distance() const;
+
+  bool arm_scene(ArmScene& scene) const override;
+  // Seen from above, with the ball to drag.
+  SceneView scene_view() const override;
+  // "ball": hangs the ball, mid-trial, where a placement could have hung it nearest to `position`
+  // seen from above (its yaw within the base's reach, the stance's elbow in [-1.4, -0.2]), so
+  // that the paddle can always reach it.
+  bool move_object(std::string_view object, Vec2 position) override;
+  // Where move_object would hang the ball for `position`.
+  Vec3 reachable_ball(Vec2 position) const;
 
   struct Placement {
     double yaw = 0.0, elbow = 0.0;

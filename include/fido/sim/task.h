@@ -30,6 +30,7 @@
 namespace fido::sim {
 
 struct World;
+struct ArmScene;
 
 // The part of a task's world worth showing a person (the training page), in world px, and the
 // body to draw there.
@@ -92,11 +93,19 @@ class Task {
 
   // For a viewer: the world now, or nullptr for a task without one to draw (the default).
   virtual const World* scene() const { return nullptr; }
-  // The region of scene() worth showing now.
+  // For a viewer of a robot without a World (Thing Three, the arm): fills `scene` (arm_scene.h)
+  // with the arm now, reusing its storage, and returns true; false for a task without an arm to
+  // draw (the default).
+  virtual bool arm_scene(ArmScene& scene) const {
+    (void)scene;
+    return false;
+  }
+  // The region of scene() (or of arm_scene(), from above) worth showing now.
   virtual SceneView scene_view() const { return {}; }
   // Moves the object a person may drag ("target"; "beacon" names it too where the beacon marks
-  // the target), mid-trial. Returns false when the task has no such object (the default). Throws
-  // std::invalid_argument for a non-finite position.
+  // the target; "ball"; "line": a point the line passes through, its direction kept), mid-trial.
+  // For the arm, `position` is seen from above. Returns false when the task has no such object
+  // (the default). Throws std::invalid_argument for a non-finite position.
   virtual bool move_object(std::string_view object, Vec2 position) {
     (void)object;
     (void)position;

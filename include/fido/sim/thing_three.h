@@ -69,6 +69,10 @@ ArmPoints forward_kinematics(const ThingThreeConfig& config, const ArmJoints& jo
 std::optional<ArmJoints> inverse_kinematics(const ThingThreeConfig& config, Vec3 tool,
                                             double hand_pitch);
 
+// The yaw (rad, world frame) that range sensor `index` (0 left, 1 right) looks along when the base
+// is at `base_yaw`. Throws std::out_of_range for another index.
+double sonar_yaw(const ThingThreeConfig& config, double base_yaw, std::size_t index);
+
 // A ball the sonars can see (ping-pong).
 struct ArmBall {
   Vec3 position;
@@ -96,6 +100,8 @@ class ThingThree {
   ArmPoints points() const { return forward_kinematics(config_, joints_); }
   ArmBall& ball() { return ball_; }
   const ArmBall& ball() const { return ball_; }
+  // Hangs `ball` (or takes it away) and reads the sensors again; the arm does not move.
+  void place_ball(const ArmBall& ball);
 
   // Sets the joints (each clamped into its limits), at rest with the servos stopped, and reads
   // the sensors.
