@@ -308,10 +308,10 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
       ->type_name("HZ")
       ->capture_default_str();
   serve_app->add_option("--actions-per-reward", serve.actions_per_reward,
-                        "Train mode waits for a reward after K actions")
+                        "Train mode waits for a reward after K actions. Default: what the task "
+                        "asks (drive-to-point: 4), else 1")
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1000}))
-      ->type_name("K")
-      ->capture_default_str();
+      ->type_name("K");
   serve_app->add_flag("--autoreward", serve.autoreward,
                       "The task's taskmaster gives the rewards (a hands-free demo)");
   serve_app->add_option("--mode", serve.mode, "Mode at start")

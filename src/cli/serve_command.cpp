@@ -54,7 +54,8 @@ std::string url_host(const std::string& host) {
 serve::SessionConfig session_config(const ServeOptions& o) {
   serve::SessionConfig c;
   c.rate_hz = o.rate;
-  c.actions_per_reward = o.actions_per_reward;
+  // Not given: 1 until the robot is open and says what its task asks (run_serve).
+  c.actions_per_reward = o.actions_per_reward == 0 ? 1 : o.actions_per_reward;
   c.autoreward = o.autoreward;
   if (!o.model.empty()) c.model = o.model;
   c.autosave_every = o.autosave;
@@ -108,7 +109,7 @@ std::unique_ptr<serve::Robot> open_robot(const ServeOptions& options, const Envi
 }  // namespace
 
 int run_serve(const ServeOptions& options, const Environment& env) {
-  const serve::SessionConfig config = session_config(options);
+  serve::SessionConfig config = session_config(options);
   serve::ServerConfig server_config;
   server_config.host = options.host;
   server_config.port = options.port;
@@ -132,6 +133,7 @@ int run_serve(const ServeOptions& options, const Environment& env) {
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
   std::unique_ptr<serve::Robot> robot = open_robot(options, env);
+  if (options.actions_per_reward == 0) config.actions_per_reward = robot->spec().actions_per_reward;
   // A file-size limit (RLIMIT_FSIZE) must fail a save with EFBIG, reported in the status, rather
   // than kill the program that is driving the robot.
   signal(SIGXFSZ, SIG_IGN);

@@ -19,7 +19,7 @@ struct ServeOptions {
   std::string learner;  // kernel or fido; empty: not given (kernel, or a --model file's kind)
   std::uint64_t autosave = 25;
   double rate = 10.0;
-  std::uint64_t actions_per_reward = 1;
+  std::uint64_t actions_per_reward = 0;  // 0: not given, the robot's own (its task's)
   bool autoreward = false;
   std::string mode = "train";
   std::uint64_t seed = 0;

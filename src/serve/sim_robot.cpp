@@ -15,6 +15,7 @@ SimRobot::SimRobot(std::string_view task, std::uint64_t seed)
   // Motors at rest; for flash, the LED off.
   spec_.stop_action.assign(t.action_min.size(), 0.0);
   spec_.has_taskmaster = true;
+  spec_.actions_per_reward = t.actions_per_reward;
   // The tasks' inputs are the learner's own: named by position, in the range they are clamped to.
   for (std::size_t i = 0; i < t.state_dims; ++i) {
     spec_.sensors.push_back({"s" + std::to_string(i + 1), -1.0, 1.0, 0.0});

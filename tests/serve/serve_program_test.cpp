@@ -109,6 +109,23 @@ TEST_F(ServeProgram, AutosavesWhileRunning) {
   EXPECT_EQ(load_learner(model())->stats().rewards, 3u);
 }
 
+// Actions per reward: what the task asks unless --actions-per-reward says otherwise.
+TEST_F(ServeProgram, ActionsPerRewardAreTheTasksUnlessGiven) {
+  const auto served = [&](std::vector<std::string> extra) {
+    ServerProcess p(kBinary, args(std::move(extra)), dir_);
+    EXPECT_TRUE(p.wait_until_listening()) << p.out() << p.err();
+    const json status = json::parse(client(p).Get("/api/status")->body);
+    p.signal(SIGTERM);
+    EXPECT_EQ(p.wait_for_exit(std::chrono::seconds(10)), 0) << p.err();
+    fs::remove(model());
+    return status["actions_per_reward"].get<int>();
+  };
+  EXPECT_EQ(served({"--task", "drive-to-point"}), 4);  // the paper's every fourth action
+  EXPECT_EQ(served({"--task", "drive-to-point", "--actions-per-reward", "2"}), 2);
+  EXPECT_EQ(served({"--task", "fetch"}), 1);
+  EXPECT_EQ(served({"--task", "drive", "--actions-per-reward", "3"}), 3);
+}
+
 // The start-up line's learner: kernel by default, fido with --learner fido; a --model file runs as
 // its own kind, which the line names, and saving writes that kind back.
 TEST_F(ServeProgram, TheLearnerIsKernelByDefaultAndTheLineNamesIt) {

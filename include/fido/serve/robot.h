@@ -45,6 +45,9 @@ struct RobotSpec {
   // Names and ranges, one per sensor (sensor_dims) and per actuator (action_min.size()).
   std::vector<RobotChannel> sensors, actuators;
   std::optional<long> watchdog_ms;  // the robot's own dead-man timeout, when it declares one
+  // Actions per reward the robot's task asks for (drive-to-point: 4, as its TaskSpec says); a
+  // session uses it unless told otherwise (fido serve --actions-per-reward). >= 1.
+  std::size_t actions_per_reward = 1;
 };
 
 class Robot {
