@@ -313,9 +313,11 @@ TEST(TrainingSessionModel, ARobotFaultSavesWhatWasLearned) {
   wait_for_an_action(session);
   session.reward(0.5);
   session.reward(-0.5);
-  session.reward(0.5);
   EXPECT_FALSE(fs::exists(model));  // no autosave, no mode change yet
-  log.fail_at_act = log.acts + 1;
+  // Once the robot waits for the third reward it has acted for it; the act after it fails.
+  ASSERT_TRUE(eventually([&] { return session.status().waiting_for_reward; }));
+  log.fail_at_act = 1;
+  session.reward(0.5);
   ASSERT_TRUE(eventually([&] { return session.status().fault.has_value(); }));
   ASSERT_TRUE(eventually([&] { return fs::exists(model); }));
   ASSERT_TRUE(eventually([&] { return load_learner(model)->stats().rewards == 3u; }));
