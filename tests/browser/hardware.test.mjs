@@ -7,88 +7,16 @@
 //   FIDO_PONG_URL    a `fido serve --task ping-pong --mode paused` (required)
 //   FIDO_LINE_URL    a `fido serve --task line-following --mode paused` (required)
 //   FIDO_TOKEN       the servers' access token (required)
-//   FIDO_ARTIFACTS   where screenshots go (default tests/browser/artifacts/)
-//   FIDO_CHROMIUM    the browser (default /usr/bin/chromium)
-//   FIDO_WEB_DIR     for working on the page without rebuilding fido: serve web/ from this folder
-//                    instead of the files embedded in the binary (the API still goes to the server)
+// and support.mjs's FIDO_ARTIFACTS, FIDO_CHROMIUM and FIDO_WEB_DIR.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import fs from 'node:fs';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
+import {
+  artifacts, sleep, serverUrls, status, worldNow, waitFor, statusWhere, launchBrowser, pageErrors,
+  openPage, drawnNow, rewardByHand,
+} from './support.mjs';
 
-const here = path.dirname(fileURLToPath(import.meta.url));
-const base = (process.env.FIDO_URL || '').replace(/\/$/, '');
-const url = (name) => (process.env[name] || '').replace(/\/$/, '');
-const squareBase = url('FIDO_SQUARE_URL'), pongBase = url('FIDO_PONG_URL'), lineBase = url('FIDO_LINE_URL');
-const token = process.env.FIDO_TOKEN || '';
-const artifacts = process.env.FIDO_ARTIFACTS || path.join(here, 'artifacts');
-const webDir = process.env.FIDO_WEB_DIR || '';
-if (!base || !squareBase || !pongBase || !lineBase || !token) {
-  throw new Error('set FIDO_URL, FIDO_SQUARE_URL, FIDO_PONG_URL, FIDO_LINE_URL and FIDO_TOKEN (tests/browser/run.sh does)');
-}
-fs.mkdirSync(artifacts, { recursive: true });
-
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-const PHONE = { width: 360, height: 740 };
-
-async function api(server, method, p, body) {
-  const headers = { Authorization: 'Bearer ' + token };
-  if (body !== undefined) headers['Content-Type'] = 'application/json';
-  const res = await fetch(server + p, { method, headers, body: body === undefined ? undefined : JSON.stringify(body) });
-  const text = await res.text();
-  let json = null;
-  try { json = JSON.parse(text); } catch { /* not JSON */ }
-  return { code: res.status, json, text };
-}
-async function status(server = base) {
-  const r = await api(server, 'GET', '/api/status');
-  assert.equal(r.code, 200, 'GET /api/status: ' + r.text);
-  return r.json;
-}
-async function worldNow(server = base) {
-  const r = await api(server, 'GET', '/api/world');
-  assert.equal(r.code, 200, 'GET /api/world: ' + r.text);
-  return r.json;
-}
-async function waitFor(what, probe, timeoutMs = 5000, everyMs = 50) {
-  const end = Date.now() + timeoutMs;
-  let last;
-  for (;;) {
-    last = await probe();
-    if (last) return last;
-    if (Date.now() > end) assert.fail('timed out waiting for ' + what + (last === undefined ? '' : ' (last: ' + JSON.stringify(last) + ')'));
-    await sleep(everyMs);
-  }
-}
-const statusWhere = (what, pred, timeoutMs, server = base) =>
-  waitFor(what, async () => { const s = await status(server); return pred(s) ? s : false; }, timeoutMs);
-
-let browser;
-const pageErrors = [];
-// `expected`: what a page may log, e.g. the 404 of GET /api/world where a task has no world.
-async function openPage(server, expected = []) {
-  const report = (line) => { if (!expected.some((re) => re.test(line))) pageErrors.push(line); };
-  const ctx = await browser.newContext({ viewport: PHONE, deviceScaleFactor: 2, hasTouch: true });
-  if (webDir) {
-    await ctx.route((url) => !url.pathname.startsWith('/api/'), async (route) => {
-      const name = new URL(route.request().url()).pathname.replace(/^\/$/, '/index.html');
-      const file = path.join(webDir, path.basename(name));
-      const type = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.svg': 'image/svg+xml' }[path.extname(file)];
-      if (!fs.existsSync(file)) return route.fulfill({ status: 404, body: '' });
-      await route.fulfill({ status: 200, headers: { 'content-type': type || 'application/octet-stream' }, body: fs.readFileSync(file) });
-    });
-  }
-  const p = await ctx.newPage();
-  p.on('pageerror', (e) => report('pageerror: ' + e.message));
-  p.on('console', (m) => { if (m.type() === 'error') report('console: ' + m.text()); });
-  p.on('response', (r) => { if (r.status() >= 400) report(r.status() + ' ' + r.request().method() + ' ' + r.url()); });
-  const res = await p.goto(server + '/?token=' + encodeURIComponent(token));
-  assert.equal(res.status(), 200);
-  await p.waitForFunction(() => document.getElementById('conn').textContent === 'connected', null, { timeout: 5000 });
-  return p;
-}
+const [base, squareBase, pongBase, lineBase] = serverUrls('FIDO_URL', 'FIDO_SQUARE_URL', 'FIDO_PONG_URL', 'FIDO_LINE_URL');
 
 // The colour of the canvas at a world point and a few CSS px from it along `angle` (world
 // radians, y up): the mean of a 3x3 device-pixel patch.
@@ -128,30 +56,27 @@ async function wheelColours(p, w) {
   return out;
 }
 
-let page;
+let browser, page;
 before(async () => {
-  browser = await chromium.launch({
-    executablePath: process.env.FIDO_CHROMIUM || '/usr/bin/chromium',
-    args: ['--headless=new', '--no-sandbox', '--disable-gpu'],
-  });
-  page = await openPage(base);
+  browser = await launchBrowser();
+  page = await openPage(browser, base);
 });
 
 after(async () => { await browser?.close(); });
 
 test('fetch: the canvas draws the kiwi body with its three wheels, and the ball', async () => {
   await page.waitForFunction(() => window.fidoEvents >= 1 && window.fidoFrames >= 10, null, { timeout: 5000 });
-  const st = await status();
+  const st = await status(base);
   assert.equal(st.task, 'fetch');
   assert.equal(await page.isVisible('#world'), true, 'the scene is drawn');
   assert.equal(await page.isVisible('#robot-view'), false, 'not the bar view');
-  const w = await worldNow();
+  const w = await worldNow(base);
   assert.equal(w.wheels.length, 3, 'a kiwi body');
   assert.deepEqual(w.plugged, [true, true, true]);
   assert.deepEqual(w.draggable, ['ball']);
   assert.ok(w.ball, 'fetch has a ball');
   await page.waitForFunction(() => document.getElementById('world').dataset.wheels === '3', null, { timeout: 3000 });
-  const drawn = await page.evaluate(() => ({ ...document.getElementById('world').dataset }));
+  const drawn = await drawnNow(page);
   assert.deepEqual(drawn, { body: 'kiwi', wheels: '3', wheelsUnplugged: '0', ball: '1', target: '0', sonars: '0', waypoints: '0' });
 
   await sleep(300);  // the view glides into place
@@ -167,7 +92,7 @@ test('fetch: the canvas draws the kiwi body with its three wheels, and the ball'
 });
 
 test('dragging the ball moves it in the world', async () => {
-  const w0 = await worldNow();
+  const w0 = await worldNow(base);
   const { x: bx, y: by } = w0.ball;
   const geo = await page.evaluate(([x, y]) => {
     const a = window.fidoToClient(x, y), b = window.fidoToClient(x + 100, y);
@@ -184,7 +109,7 @@ test('dragging the ball moves it in the world', async () => {
   const want = { x: bx + dx / geo.scale, y: by - dy / geo.scale };  // screen y down, world y up
   const tol = 2 / geo.scale + 1;
   const w1 = await waitFor(`the ball to move from ${JSON.stringify(w0.ball)} to ${JSON.stringify(want)}`, async () => {
-    const w = await worldNow();
+    const w = await worldNow(base);
     return Math.hypot(w.ball.x - want.x, w.ball.y - want.y) <= tol ? w : false;
   });
   assert.ok(Math.hypot(w1.ball.x - bx, w1.ball.y - by) > 30, 'the ball moved');
@@ -196,7 +121,7 @@ test('"Unplug motor 2" unplugs it: the world says so, the button is disabled and
   const labels = await page.$$eval('#unplug-buttons button', (bs) => bs.map((b) => b.textContent));
   assert.deepEqual(labels, ['Unplug motor 1', 'Unplug motor 2', 'Unplug motor 3']);
   await page.getByRole('button', { name: 'Unplug motor 2' }).click();
-  const w = await waitFor('motor 2 unplugged', async () => { const x = await worldNow(); return x.plugged[1] === false ? x : false; });
+  const w = await waitFor('motor 2 unplugged', async () => { const x = await worldNow(base); return x.plugged[1] === false ? x : false; });
   assert.deepEqual(w.plugged, [true, false, true]);
   assert.deepEqual(w.wheels.map((x) => x.plugged), [true, false, true]);
   await page.waitForFunction(() => document.getElementById('unplug-2').disabled, null, { timeout: 3000 });
@@ -211,22 +136,14 @@ test('"Unplug motor 2" unplugs it: the world says so, the button is disabled and
 });
 
 test('rewards from the buttons still count with a motor unplugged', async () => {
-  await page.click('#mode-train');
-  await statusWhere('train mode', (s) => s.mode === 'train');
-  const r0 = (await status()).rewards;
-  for (let i = 1; i <= 3; i++) {
-    await statusWhere('waiting for reward', (s) => s.waiting_for_reward === true);
-    await page.waitForFunction(() => !document.getElementById('waiting').hidden, null, { timeout: 3000 });
-    await page.click(i === 2 ? '#bad' : '#good');
-    await statusWhere(`reward ${i} counted`, (s) => s.rewards >= r0 + i);
-  }
+  const r0 = await rewardByHand(page, base, ['#good', '#bad', '#good']);
   await sleep(200);
-  const s = await status();
+  const s = await status(base);
   assert.equal(s.rewards, r0 + 3);
   assert.equal(s.last_reward, 1);
   await page.waitForFunction((n) => document.getElementById('rewards').textContent === String(n), r0 + 3, { timeout: 3000 });
-  assert.deepEqual((await worldNow()).plugged, [true, false, true], 'still unplugged');
-  await statusWhere('waiting for reward', (st) => st.waiting_for_reward === true);
+  assert.deepEqual((await worldNow(base)).plugged, [true, false, true], 'still unplugged');
+  await statusWhere(base, 'waiting for reward', (st) => st.waiting_for_reward === true);
   await sleep(300);
   await page.evaluate(() => window.scrollTo(0, 0));
   await page.screenshot({ path: path.join(artifacts, 'fetch-page-phone.png') });
@@ -235,7 +152,7 @@ test('rewards from the buttons still count with a motor unplugged', async () => 
 test('Reset plugs the motors back in', async () => {
   await page.click('#reset');
   await page.click('#reset');  // it takes a second tap
-  await waitFor('all plugged in', async () => (await worldNow()).plugged.every((x) => x === true));
+  await waitFor('all plugged in', async () => (await worldNow(base)).plugged.every((x) => x === true));
   await page.waitForFunction(() => [...document.querySelectorAll('#unplug-buttons button')].every((b) => !b.disabled), null, { timeout: 3000 });
   assert.equal(await page.textContent('#unplug-2'), 'Unplug motor 2');
   await page.waitForFunction(() => document.getElementById('world').dataset.wheelsUnplugged === '0', null, { timeout: 3000 });
@@ -255,10 +172,8 @@ async function drag(p, from, dx, dy) {
   return geo.scale;
 }
 
-const drawnNow = (p) => p.evaluate(() => ({ ...document.getElementById('world').dataset }));
-
 test('draw-square: the arm from above and from the side, the square, and training by hand', async () => {
-  const p = await openPage(squareBase);
+  const p = await openPage(browser, squareBase);
   await p.waitForFunction(() => document.getElementById('world').dataset.body === 'arm', null, { timeout: 5000 });
   const st = await status(squareBase);
   assert.equal(st.task, 'draw-square');
@@ -287,13 +202,7 @@ test('draw-square: the arm from above and from the side, the square, and trainin
   });
   assert.ok(side > 500, 'the side view draws the links: ' + side + ' dark pixels');
   // three rewards by hand count, and the pen moves between waypoints as the arm acts
-  await p.click('#mode-train');
-  await statusWhere('train mode', (s) => s.mode === 'train', 5000, squareBase);
-  for (let i = 1; i <= 3; i++) {
-    await statusWhere('waiting for reward', (s) => s.waiting_for_reward === true, 5000, squareBase);
-    await p.click(i === 2 ? '#bad' : '#good');
-    await statusWhere(`reward ${i} counted`, (s) => s.rewards >= i, 5000, squareBase);
-  }
+  await rewardByHand(p, squareBase, ['#good', '#bad', '#good']);
   const w1 = await worldNow(squareBase);
   assert.ok(w1.arm.pen.length >= 2, 'the pen has drawn: ' + JSON.stringify(w1.arm.pen));
   await sleep(300);
@@ -306,7 +215,7 @@ test('draw-square: the arm from above and from the side, the square, and trainin
 });
 
 test('ping-pong: the ball and the sonar beams are drawn, and the ball can be dragged where the paddle reaches', async () => {
-  const p = await openPage(pongBase);
+  const p = await openPage(browser, pongBase);
   await p.waitForFunction(() => document.getElementById('world').dataset.ball === '1', null, { timeout: 5000 });
   const d = await drawnNow(p);
   assert.equal(d.body, 'arm');
@@ -335,7 +244,7 @@ test('ping-pong: the ball and the sonar beams are drawn, and the ball can be dra
 });
 
 test('line-following: the line can be dragged, and the world moves it', async () => {
-  const p = await openPage(lineBase);
+  const p = await openPage(browser, lineBase);
   await p.waitForFunction(() => document.getElementById('world').dataset.body === 'kiwi', null, { timeout: 5000 });
   assert.match(await p.textContent('#drag-hint'), /line/);
   const w0 = await worldNow(lineBase);

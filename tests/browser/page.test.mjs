@@ -3,75 +3,24 @@
 //   FIDO_URL        the server's base URL, e.g. http://127.0.0.1:8123 (required)
 //   FIDO_TOKEN      its access token (required)
 //   FIDO_MODEL      its --model file (the last test makes saving it fail)
-//   FIDO_ARTIFACTS  where screenshots go (default tests/browser/artifacts/)
-//   FIDO_CHROMIUM   the browser (default /usr/bin/chromium)
+// and support.mjs's FIDO_ARTIFACTS, FIDO_CHROMIUM and FIDO_WEB_DIR.
 // The server must run the simulator's drive task with --actions-per-reward 1.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
+import {
+  token, artifacts, sleep, serverUrls, api, status, worldNow, waitFor, statusWhere, launchBrowser,
+  pageErrors, newContext, openPage,
+} from './support.mjs';
 
-const here = path.dirname(fileURLToPath(import.meta.url));
-const base = (process.env.FIDO_URL || '').replace(/\/$/, '');
-const token = process.env.FIDO_TOKEN || '';
-const artifacts = process.env.FIDO_ARTIFACTS || path.join(here, 'artifacts');
-if (!base || !token) throw new Error('set FIDO_URL and FIDO_TOKEN (tests/browser/run.sh does)');
-fs.mkdirSync(artifacts, { recursive: true });
+const [base] = serverUrls('FIDO_URL');
+const PHONE = { width: 390, height: 844 };
 
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-
-// ---- the API, from node, with the token
-async function api(method, p, body, tok = token) {
-  const headers = tok == null ? {} : { Authorization: 'Bearer ' + tok };
-  if (body !== undefined) headers['Content-Type'] = 'application/json';
-  const res = await fetch(base + p, { method, headers, body: body === undefined ? undefined : JSON.stringify(body) });
-  const text = await res.text();
-  let json = null;
-  try { json = JSON.parse(text); } catch { /* not JSON */ }
-  return { code: res.status, json, text };
-}
-async function status() {
-  const r = await api('GET', '/api/status');
-  assert.equal(r.code, 200, 'GET /api/status: ' + r.text);
-  return r.json;
-}
-async function worldNow() {
-  const r = await api('GET', '/api/world');
-  assert.equal(r.code, 200, 'GET /api/world: ' + r.text);
-  return r.json;
-}
-// Polls `probe` until it returns a truthy value; fails with `what` and the last value seen.
-async function waitFor(what, probe, timeoutMs = 5000, everyMs = 50) {
-  const end = Date.now() + timeoutMs;
-  let last;
-  for (;;) {
-    last = await probe();
-    if (last) return last;
-    if (Date.now() > end) assert.fail('timed out waiting for ' + what + (last === undefined ? '' : ' (last: ' + JSON.stringify(last) + ')'));
-    await sleep(everyMs);
-  }
-}
-const statusWhere = (what, pred, timeoutMs) =>
-  waitFor(what, async () => { const s = await status(); return pred(s) ? s : false; }, timeoutMs);
-
-// ---- the browser
-let browser, phone, page;
-const pageErrors = [];
-
+let browser, page;
 before(async () => {
-  browser = await chromium.launch({
-    executablePath: process.env.FIDO_CHROMIUM || '/usr/bin/chromium',
-    args: ['--headless=new', '--no-sandbox', '--disable-gpu'],
-  });
-  phone = await browser.newContext({ viewport: { width: 390, height: 844 }, deviceScaleFactor: 2, hasTouch: true });
-  page = await phone.newPage();
-  page.on('pageerror', (e) => pageErrors.push('pageerror: ' + e.message));
-  page.on('console', (m) => { if (m.type() === 'error') pageErrors.push('console: ' + m.text()); });
-  page.on('response', (r) => { if (r.status() >= 400) pageErrors.push(r.status() + ' ' + r.request().method() + ' ' + r.url()); });
-  const res = await page.goto(base + '/?token=' + encodeURIComponent(token));
-  assert.equal(res.status(), 200);
+  browser = await launchBrowser();
+  page = await openPage(browser, base, { contextOptions: { viewport: PHONE, deviceScaleFactor: 2, hasTouch: true } });
 });
 
 after(async () => { await browser?.close(); });
@@ -95,7 +44,7 @@ test('the page connects and the canvas draws at least 15 frames a second', async
 });
 
 test('mode buttons and keys switch train / run / paused, STOP pauses', async () => {
-  const modeIs = (m) => statusWhere('mode ' + m, (s) => s.mode === m);
+  const modeIs = (m) => statusWhere(base, 'mode ' + m, (s) => s.mode === m);
   const pressed = (m) => page.getAttribute('#mode-' + m, 'aria-pressed');
   await page.click('#mode-run');
   await modeIs('run');
@@ -119,7 +68,7 @@ test('mode buttons and keys switch train / run / paused, STOP pauses', async () 
   await page.keyboard.press(' ');  // space = stop, even on a focused "Run" button
   await modeIs('paused');
   await sleep(400);
-  assert.equal((await status()).mode, 'paused', 'space did not also press the focused button');
+  assert.equal((await status(base)).mode, 'paused', 'space did not also press the focused button');
 
   await page.click('#mode-run');
   await modeIs('run');
@@ -131,18 +80,18 @@ test('mode buttons and keys switch train / run / paused, STOP pauses', async () 
 
 test('pressing "good" five times counts exactly five rewards', async () => {
   await page.click('#mode-train');
-  await statusWhere('train mode', (s) => s.mode === 'train');
-  await statusWhere('a first action', (s) => s.actions >= 1);
-  const r0 = (await status()).rewards;
+  await statusWhere(base, 'train mode', (s) => s.mode === 'train');
+  await statusWhere(base, 'a first action', (s) => s.actions >= 1);
+  const r0 = (await status(base)).rewards;
   for (let i = 1; i <= 5; i++) {
     // --actions-per-reward 1: after each action the robot waits for its reward
-    await statusWhere('waiting for reward', (s) => s.waiting_for_reward === true);
+    await statusWhere(base, 'waiting for reward', (s) => s.waiting_for_reward === true);
     await page.waitForFunction(() => !document.getElementById('waiting').hidden, null, { timeout: 3000 });
     await page.click('#good');
-    await statusWhere(`reward ${i} counted`, (s) => s.rewards >= r0 + i);
+    await statusWhere(base, `reward ${i} counted`, (s) => s.rewards >= r0 + i);
   }
   await sleep(300);
-  const s = await status();
+  const s = await status(base);
   assert.equal(s.rewards, r0 + 5, 'rewards counted');
   assert.equal(s.last_reward, 1);
   await page.waitForFunction((n) => document.getElementById('rewards').textContent === String(n), r0 + 5, { timeout: 3000 });
@@ -150,8 +99,8 @@ test('pressing "good" five times counts exactly five rewards', async () => {
 });
 
 test('the slider sends a graded reward, and "bad" and the keys send -1 and +1', async () => {
-  const r0 = (await status()).rewards;
-  await statusWhere('waiting for reward', (s) => s.waiting_for_reward === true);
+  const r0 = (await status(base)).rewards;
+  await statusWhere(base, 'waiting for reward', (s) => s.waiting_for_reward === true);
   await page.evaluate(() => {
     const s = document.getElementById('reward-slider');
     s.value = '0.5';
@@ -159,32 +108,32 @@ test('the slider sends a graded reward, and "bad" and the keys send -1 and +1', 
   });
   assert.equal(await page.textContent('#slider-value'), '+0.50');
   await page.click('#send-reward');
-  let s = await statusWhere('slider reward', (st) => st.rewards === r0 + 1);
+  let s = await statusWhere(base, 'slider reward', (st) => st.rewards === r0 + 1);
   assert.equal(s.last_reward, 0.5);
 
-  await statusWhere('waiting for reward', (st) => st.waiting_for_reward === true);
+  await statusWhere(base, 'waiting for reward', (st) => st.waiting_for_reward === true);
   await page.click('#bad');
-  s = await statusWhere('bad reward', (st) => st.rewards === r0 + 2);
+  s = await statusWhere(base, 'bad reward', (st) => st.rewards === r0 + 2);
   assert.equal(s.last_reward, -1);
 
-  await statusWhere('waiting for reward', (st) => st.waiting_for_reward === true);
+  await statusWhere(base, 'waiting for reward', (st) => st.waiting_for_reward === true);
   await page.focus('#stop');  // keys act wherever the focus is, except in the slider
   await page.keyboard.press('b');
-  s = await statusWhere('key B', (st) => st.rewards === r0 + 3);
+  s = await statusWhere(base, 'key B', (st) => st.rewards === r0 + 3);
   assert.equal(s.last_reward, -1);
 
-  await statusWhere('waiting for reward', (st) => st.waiting_for_reward === true);
+  await statusWhere(base, 'waiting for reward', (st) => st.waiting_for_reward === true);
   await page.keyboard.press('ArrowRight');
-  s = await statusWhere('key →', (st) => st.rewards === r0 + 4);
+  s = await statusWhere(base, 'key →', (st) => st.rewards === r0 + 4);
   assert.equal(s.last_reward, 1);
 });
 
 test('dragging the target with a mouse and a finger moves it in the world (y up)', async () => {
   await page.click('#stop');  // a still robot cannot reach the target and start a new trial
-  await statusWhere('paused', (s) => s.mode === 'paused');
+  await statusWhere(base, 'paused', (s) => s.mode === 'paused');
   await page.evaluate(() => window.scrollTo(0, 0));  // clicks scrolled the page; bring the canvas back
   await sleep(400);  // let the view settle
-  const w0 = await worldNow();
+  const w0 = await worldNow(base);
   assert.ok(w0.target, 'drive has a target');
   const { x: tx, y: ty } = w0.target;
   const geo = await page.evaluate(([x, y]) => {
@@ -206,7 +155,7 @@ test('dragging the target with a mouse and a finger moves it in the world (y up)
   const want = { x: tx + dx / geo.scale, y: ty - dy / geo.scale };  // screen y down, world y up
   const tol = 2 / geo.scale + 1;
   const w1 = await waitFor(`the target to move from ${JSON.stringify(w0.target)} to ${JSON.stringify(want)}`, async () => {
-    const w = await worldNow();
+    const w = await worldNow(base);
     return Math.hypot(w.target.x - want.x, w.target.y - want.y) <= tol ? w : false;
   });
   assert.ok(Math.hypot(w1.target.x - tx, w1.target.y - ty) > 20, 'the target moved');
@@ -220,13 +169,13 @@ test('dragging the target with a mouse and a finger moves it in the world (y up)
   await touch('touchEnd');
   await cdp.detach();
   await waitFor(`the target to move back by touch to ${JSON.stringify(w0.target)}`, async () => {
-    const w = await worldNow();
+    const w = await worldNow(base);
     return Math.hypot(w.target.x - tx, w.target.y - ty) <= tol;
   });
 });
 
 test('the page names the learner and labels its uncertainty', async () => {
-  const st = await status();
+  const st = await status(base);
   assert.equal(st.learner, 'kernel', 'fido serve runs the kernel learner by default');
   assert.ok(st.uncertainty >= 0 && st.uncertainty <= 1, 'the kernel learner\'s uncertainty is a share');
   await page.waitForFunction(() => document.getElementById('task').textContent.includes('kernel learner'));
@@ -237,15 +186,15 @@ test('the page names the learner and labels its uncertainty', async () => {
 
 test('screenshots: phone and desktop', async () => {
   await page.click('#mode-run');  // the greedy policy drives on: a trail to show
-  await statusWhere('run', (s) => s.mode === 'run');
+  await statusWhere(base, 'run', (s) => s.mode === 'run');
   await sleep(2000);
   await page.click('#mode-train');
-  await statusWhere('waiting for reward', (s) => s.mode === 'train' && s.waiting_for_reward);
+  await statusWhere(base, 'waiting for reward', (s) => s.mode === 'train' && s.waiting_for_reward);
   await sleep(300);
   await page.evaluate(() => window.scrollTo(0, 0));
   await page.screenshot({ path: path.join(artifacts, 'training-page-phone.png') });
   await page.screenshot({ path: path.join(artifacts, 'training-page-phone-full.png'), fullPage: true });
-  const desk = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const desk = await newContext(browser, { viewport: { width: 1280, height: 800 } });
   const dp = await desk.newPage();
   await dp.goto(base + '/?token=' + encodeURIComponent(token));
   await dp.waitForFunction(() => document.getElementById('conn').textContent === 'connected' && window.fidoFrames > 30);
@@ -257,14 +206,15 @@ test('screenshots: phone and desktop', async () => {
 test('a wrong or missing token gets 401 and the page says unauthorized', async () => {
   for (const tok of ['wrong' + token, null]) {
     for (const [m, p, b] of [['GET', '/api/status'], ['POST', '/api/mode', { mode: 'run' }], ['GET', '/api/events'], ['GET', '/']]) {
-      const r = await api(m, p, b, tok);
+      const r = await api(base, m, p, b, tok);
       assert.equal(r.code, 401, `${m} ${p} with token ${tok}`);
       assert.equal(typeof r.json?.error, 'string', `${m} ${p}: JSON error`);
     }
   }
-  assert.notEqual((await status()).mode, 'run', 'the refused command changed nothing');
+  assert.notEqual((await status(base)).mode, 'run', 'the refused command changed nothing');
 
-  const ctx = await browser.newContext({ viewport: { width: 390, height: 844 } });  // no cookie
+  // no cookie; and not newContext(): the page itself must come from the server, FIDO_WEB_DIR or not
+  const ctx = await browser.newContext({ viewport: PHONE });
   const p = await ctx.newPage();
   const res = await p.goto(base + '/?token=wrong');
   assert.equal(res.status(), 401, 'the page itself needs the token');
@@ -295,16 +245,16 @@ test('the page logged no errors and no failed requests', () => {
 test('a failed save is shown on the page, and training goes on', async () => {
   const model = process.env.FIDO_MODEL;
   assert.ok(model, 'set FIDO_MODEL to the server\'s --model (tests/browser/run.sh does)');
-  assert.equal((await api('POST', '/api/mode', { mode: 'paused' })).code, 200);
+  assert.equal((await api(base, 'POST', '/api/mode', { mode: 'paused' })).code, 200);
   // The pause saves in the background; a save waits for the file, and for every save before it,
   // so that none lands after the file is taken away below.
-  assert.equal((await api('POST', '/api/save')).code, 200);
+  assert.equal((await api(base, 'POST', '/api/save')).code, 200);
   // A folder where the model file was: the next save cannot be renamed over it.
   fs.rmSync(model, { force: true });
   fs.mkdirSync(path.join(model, 'in-the-way'), { recursive: true });
   try {
     await page.click('#mode-run');  // a mode change saves
-    const s = await statusWhere('a save error', (st) => typeof st.save_error === 'string');
+    const s = await statusWhere(base, 'a save error', (st) => typeof st.save_error === 'string');
     assert.match(s.save_error, /drive\.fido/);
     await page.waitForFunction(() => document.getElementById('model-info').textContent.includes('Last save failed'),
       null, { timeout: 5000 });
@@ -312,9 +262,9 @@ test('a failed save is shown on the page, and training goes on', async () => {
     assert.ok(info.includes(s.save_error), info);
     assert.match(await page.getAttribute('#model-info', 'class'), /error-text/);
     await page.click('#mode-train');
-    const before = (await status()).rewards;
-    await waitFor('a reward applied', async () => (await api('POST', '/api/reward', { reward: 1 })).code === 200);
-    assert.equal((await status()).rewards, before + 1);
+    const before = (await status(base)).rewards;
+    await waitFor('a reward applied', async () => (await api(base, 'POST', '/api/reward', { reward: 1 })).code === 200);
+    assert.equal((await status(base)).rewards, before + 1);
     await page.screenshot({ path: path.join(artifacts, 'save-failed-phone.png') });
   } finally {
     fs.rmSync(model, { recursive: true, force: true });

@@ -6,52 +6,16 @@
 //   FIDO_FAULT_URL  a `fido serve --robot exec:"python3 tests/robots/bad_robot.py --mode silent --after 1"`
 //                   with --mode paused and --robot-timeout 2000: it never answers an act (required)
 //   FIDO_TOKEN      both servers' access token (required)
-//   FIDO_ARTIFACTS  where screenshots go (default tests/browser/artifacts/)
-//   FIDO_CHROMIUM   the browser (default /usr/bin/chromium)
+// and support.mjs's FIDO_ARTIFACTS, FIDO_CHROMIUM and FIDO_WEB_DIR.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import fs from 'node:fs';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
+import {
+  artifacts, sleep, PHONE, serverUrls, api, status, waitFor, statusWhere, launchBrowser, pageErrors,
+  openPage,
+} from './support.mjs';
 
-const here = path.dirname(fileURLToPath(import.meta.url));
-const base = (process.env.FIDO_URL || '').replace(/\/$/, '');
-const faultBase = (process.env.FIDO_FAULT_URL || '').replace(/\/$/, '');
-const token = process.env.FIDO_TOKEN || '';
-const artifacts = process.env.FIDO_ARTIFACTS || path.join(here, 'artifacts');
-if (!base || !faultBase || !token) throw new Error('set FIDO_URL, FIDO_FAULT_URL and FIDO_TOKEN (tests/browser/run.sh does)');
-fs.mkdirSync(artifacts, { recursive: true });
-
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-const PHONE = { width: 360, height: 740 };
-
-async function api(server, method, p, body) {
-  const headers = { Authorization: 'Bearer ' + token };
-  if (body !== undefined) headers['Content-Type'] = 'application/json';
-  const res = await fetch(server + p, { method, headers, body: body === undefined ? undefined : JSON.stringify(body) });
-  const text = await res.text();
-  let json = null;
-  try { json = JSON.parse(text); } catch { /* not JSON */ }
-  return { code: res.status, json, text };
-}
-async function status(server = base) {
-  const r = await api(server, 'GET', '/api/status');
-  assert.equal(r.code, 200, 'GET /api/status: ' + r.text);
-  return r.json;
-}
-async function waitFor(what, probe, timeoutMs = 5000, everyMs = 50) {
-  const end = Date.now() + timeoutMs;
-  let last;
-  for (;;) {
-    last = await probe();
-    if (last) return last;
-    if (Date.now() > end) assert.fail('timed out waiting for ' + what + (last === undefined ? '' : ' (last: ' + JSON.stringify(last) + ')'));
-    await sleep(everyMs);
-  }
-}
-const statusWhere = (what, pred, timeoutMs, server = base) =>
-  waitFor(what, async () => { const s = await status(server); return pred(s) ? s : false; }, timeoutMs);
+const [base, faultBase] = serverUrls('FIDO_URL', 'FIDO_FAULT_URL');
 
 // What the page shows: one entry per bar, sensors then actuators. data-value is String(value) of
 // the number the page received (or '' for null), so it compares exactly with /api/status.
@@ -78,25 +42,12 @@ const sensorValuesOf = (bars) => bars.sensors.map((b) => b.value).join(' ');
 // The page writes a minus sign; the labels are the range's numbers, rounded to 4 digits.
 const labelNumber = (t) => Number(t.replace('−', '-'));
 
-let browser, phone, page;
-const pageErrors = [];
-function watch(p) {
-  p.on('pageerror', (e) => pageErrors.push('pageerror: ' + e.message));
-  p.on('console', (m) => { if (m.type() === 'error') pageErrors.push('console: ' + m.text()); });
-  p.on('response', (r) => { if (r.status() >= 400) pageErrors.push(r.status() + ' ' + r.request().method() + ' ' + r.url()); });
-}
+let browser, page;
 const noSideScroll = (p) => p.evaluate(() => document.documentElement.scrollWidth <= document.documentElement.clientWidth);
 
 before(async () => {
-  browser = await chromium.launch({
-    executablePath: process.env.FIDO_CHROMIUM || '/usr/bin/chromium',
-    args: ['--headless=new', '--no-sandbox', '--disable-gpu'],
-  });
-  phone = await browser.newContext({ viewport: PHONE, deviceScaleFactor: 2, hasTouch: true });
-  page = await phone.newPage();
-  watch(page);
-  const res = await page.goto(base + '/?token=' + encodeURIComponent(token));
-  assert.equal(res.status(), 200);
+  browser = await launchBrowser();
+  page = await openPage(browser, base);
 });
 
 after(async () => { await browser?.close(); });
@@ -104,7 +55,7 @@ after(async () => { await browser?.close(); });
 test('a real robot: a bar per sensor and actuator instead of the scene; name and transport in the header', async () => {
   await page.waitForFunction(() => document.getElementById('conn').textContent === 'connected', null, { timeout: 5000 });
   await page.waitForFunction(() => window.fidoEvents >= 1, null, { timeout: 5000 });
-  const st = await status();
+  const st = await status(base);
   assert.equal(st.transport, 'exec');
   assert.equal(typeof st.robot, 'string');
   assert.notEqual(st.robot, 'sim');
@@ -144,28 +95,28 @@ test('a real robot: a bar per sensor and actuator instead of the scene; name and
 });
 
 test('rewards from the page\'s buttons count, and the bars show each new reading', async () => {
-  await statusWhere('train mode', (s) => s.mode === 'train');
-  const r0 = (await status()).rewards;
+  await statusWhere(base, 'train mode', (s) => s.mode === 'train');
+  const r0 = (await status(base)).rewards;
   const seen = [];
   for (let i = 1; i <= 4; i++) {
     // --actions-per-reward 1: after each action the robot stops and waits; the bars hold still
-    const s = await statusWhere('waiting for reward', (st) => st.waiting_for_reward === true && st.rewards === r0 + i - 1);
+    const s = await statusWhere(base, 'waiting for reward', (st) => st.waiting_for_reward === true && st.rewards === r0 + i - 1);
     const want = valuesIn(s);
     await waitFor(`the bars to show ${want}`, async () => valuesOf(await barsOnPage(page)) === want, 3000);
     seen.push(sensorValuesOf(await barsOnPage(page)));
     await page.waitForFunction(() => !document.getElementById('waiting').hidden, null, { timeout: 3000 });
     await page.click(i === 3 ? '#bad' : '#good');
-    await statusWhere(`reward ${i} counted`, (st) => st.rewards >= r0 + i);
+    await statusWhere(base, `reward ${i} counted`, (st) => st.rewards >= r0 + i);
   }
   await sleep(300);
-  const s = await status();
+  const s = await status(base);
   assert.equal(s.rewards, r0 + 4, 'rewards counted');
   assert.equal(s.last_reward, 1);
   await page.waitForFunction((n) => document.getElementById('rewards').textContent === String(n), r0 + 4, { timeout: 3000 });
   assert.ok(new Set(seen).size >= 2, 'the sensor bars changed between the actions: ' + JSON.stringify(seen));
 
   // the bar is drawn where the value is: a fill from 0 (or the range's end nearest it) to the value
-  const st = await statusWhere('waiting for reward', (x) => x.waiting_for_reward === true);
+  const st = await statusWhere(base, 'waiting for reward', (x) => x.waiting_for_reward === true);
   await waitFor('the bars to settle', async () => valuesOf(await barsOnPage(page)) === valuesIn(st), 3000);
   const bars = await barsOnPage(page);
   st.sensors.forEach((d, i) => {
@@ -188,7 +139,7 @@ test('screenshot: a real robot on a phone', async () => {
 
 test('in run mode the bars follow the robot as it moves; STOP pauses and shows the stop values', async () => {
   await page.click('#mode-run');
-  await statusWhere('run', (s) => s.mode === 'run');
+  await statusWhere(base, 'run', (s) => s.mode === 'run');
   await page.waitForFunction(() => document.getElementById('mode-run').getAttribute('aria-pressed') === 'true');
   // --rate 10: a few dozen steps; the robot drives on under the greedy policy
   const seen = new Set(), seenText = new Set();
@@ -205,7 +156,7 @@ test('in run mode the bars follow the robot as it moves; STOP pauses and shows t
   await page.screenshot({ path: path.join(artifacts, 'robot-page-phone-run.png') });
 
   await page.click('#stop');
-  const s = await statusWhere('paused', (st) => st.mode === 'paused');
+  const s = await statusWhere(base, 'paused', (st) => st.mode === 'paused');
   await page.waitForFunction(() => document.getElementById('mode-badge').textContent === 'paused', null, { timeout: 3000 });
   for (const a of s.actuators) assert.equal(a.value, a.stop, a.name + ' outputs its stop value');
   await waitFor('the actuator bars to show the stop values', async () => {
@@ -213,21 +164,17 @@ test('in run mode the bars follow the robot as it moves; STOP pauses and shows t
     return bars.actuators.every((b, i) => b.value === String(s.actuators[i].stop));
   }, 3000);
   await sleep(500);
-  assert.equal((await status()).mode, 'paused', 'it stays paused');
+  assert.equal((await status(base)).mode, 'paused', 'it stays paused');
 
   // the keys work as on the simulator's page
   await page.keyboard.press('r');
-  await statusWhere('run by key', (st) => st.mode === 'run');
+  await statusWhere(base, 'run by key', (st) => st.mode === 'run');
   await page.keyboard.press(' ');
-  await statusWhere('paused by Space', (st) => st.mode === 'paused');
+  await statusWhere(base, 'paused by Space', (st) => st.mode === 'paused');
 });
 
 test('a robot that stops answering: a fault banner that wraps on a phone, and a hint', async () => {
-  const ctx = await browser.newContext({ viewport: PHONE, deviceScaleFactor: 2, hasTouch: true });
-  const p = await ctx.newPage();
-  watch(p);
-  assert.equal((await p.goto(faultBase + '/?token=' + encodeURIComponent(token))).status(), 200);
-  await p.waitForFunction(() => document.getElementById('conn').textContent === 'connected', null, { timeout: 5000 });
+  const p = await openPage(browser, faultBase);
   await p.waitForSelector('#robot-view', { state: 'visible', timeout: 5000 });
   assert.equal(await p.isVisible('#fault'), false, 'no fault before the first act');
   assert.equal((await status(faultBase)).fault, null);
@@ -256,7 +203,7 @@ test('a robot that stops answering: a fault banner that wraps on a phone, and a 
   assert.equal(await p.isVisible('#stop'), true);
   await p.evaluate(() => window.scrollTo(0, 0));
   await p.screenshot({ path: path.join(artifacts, 'robot-fault-phone.png') });
-  await ctx.close();
+  await p.context().close();
 });
 
 test('the robot pages logged no errors and no failed requests', () => {

@@ -8,7 +8,12 @@
 #                   --after 1 (it never answers an act) for the fault banner;
 #   hardware.test.mjs  the paper's hardware tasks in the simulator: fetch (Thing Two's kiwi
 #                   body, its ball, the unplug buttons), line-following (its draggable line),
-#                   draw-square and ping-pong (Thing Three's arm, from above and the side).
+#                   draw-square and ping-pong (Thing Three's arm, from above and the side);
+#   tasks.test.mjs  the other hardware tasks, a server each: stay-still and drive-to-point
+#                   (Thing One's differential drive), drive-straight, limping-line-following
+#                   and limping-line-following-fresh (Thing Two, the limping ones with motor 2
+#                   unplugged): the body drawn, what may be dragged, two rewards by hand.
+# support.mjs holds what the suites share.
 # All run, one after the other; the exit status is non-zero when any failed. Run from
 # anywhere; screenshots go to $FIDO_ARTIFACTS (default tests/browser/artifacts/).
 set -euo pipefail
@@ -136,4 +141,19 @@ FIDO_URL="http://127.0.0.1:$fetch_port" FIDO_SQUARE_URL="http://127.0.0.1:$squar
   run_suite "the hardware tasks'" hardware.test.mjs "$tmp/fetch.log" "$tmp/square.log" \
   "$tmp/pong.log" "$tmp/line-following.log"
 for pid in "$fetch_pid" "$square_pid" "$pong_pid" "$line_following_pid"; do stop_server "$pid"; done
+
+# 4. The other hardware tasks, a server each: Thing One staying still and driving to its point,
+#    Thing Two driving straight and following its line with a motor unplugged. The suite gets
+#    their URLs as one JSON object, task name to URL. Each waits for a reward after the actions
+#    its task asks: 4 in drive-to-point (docs/hardware-tasks.md), 1 in the others.
+task_urls="" task_pids=() task_logs=()
+for task in stay-still drive-to-point drive-straight limping-line-following limping-line-following-fresh; do
+  start_server "$tmp/$task.log" --robot sim --task "$task" \
+    --model "$tmp/$task.fido" --mode paused --seed 1 || exit 1
+  task_urls+="${task_urls:+,}\"$task\":\"http://127.0.0.1:$port\""
+  task_pids+=("$server_pid")
+  task_logs+=("$tmp/$task.log")
+done
+FIDO_TASK_URLS="{$task_urls}" run_suite "the other hardware tasks'" tasks.test.mjs "${task_logs[@]}"
+for pid in "${task_pids[@]}"; do stop_server "$pid"; done
 exit "$status"
