@@ -76,7 +76,7 @@ struct KernelQLearnerConfig {
   double pure_action_weight = 0.1;  // rho in [0, 1]: the weight of Q's state-independent slope
 
   std::size_t search_points = 32;  // action-grid points per search (>= 2^action_dims)
-  double exploration = 1.0;        // the sigma weight of the optimistic action, >= 0
+  double exploration = 1.5;        // the sigma weight (beta) of the optimistic action, >= 0
 
   // Forgetting: a CUSUM over the log-likelihood ratio of each new target under a model of the
   // last change_window points against the whole memory; above change_threshold, the points from

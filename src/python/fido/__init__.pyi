@@ -171,7 +171,7 @@ class KernelQLearner(Learner):
         local_variance: float = 1.0,
         pure_action_weight: float = 0.1,
         search_points: int = 32,
-        exploration: float = 1.0,
+        exploration: float = 1.5,
         change_window: int = 4,
         change_threshold: float = 3.0,
     ) -> None: ...
