@@ -206,6 +206,7 @@ SceneView StayStillTask::scene_view() const {
   view.centre = robot_.world().robot.position;
   view.radius = 300.0;
   view.wheels_plugged = detail::plugged(robot_.motors());
+  view.shows_light = true;  // each trial's ambient light is part of the state
   return view;
 }
 

@@ -22,7 +22,7 @@ if (!taskUrls || !token) throw new Error('set FIDO_TASK_URLS and FIDO_TOKEN (tes
 const ONE = { robot: 'Thing One', body: 'differential', wheels: '2' };
 const TWO = { robot: 'Thing Two', body: 'kiwi', wheels: '3' };
 const TASKS = [
-  { task: 'stay-still', ...ONE, plugged: [true, true], draggable: [] },
+  { task: 'stay-still', ...ONE, plugged: [true, true], draggable: [], light: true },
   { task: 'drive-to-point', ...ONE, plugged: [true, true], draggable: ['target'], actionsPerReward: 4 },
   { task: 'drive-straight', ...TWO, plugged: [true, true, true], draggable: [] },
   { task: 'limping-line-following', ...TWO, plugged: [true, false, true], draggable: ['line'] },
@@ -60,6 +60,8 @@ for (const t of TASKS) {
     assert.equal(w.body, t.body);
     assert.deepEqual(w.plugged, t.plugged);
     assert.deepEqual(w.draggable, t.draggable);
+    assert.equal(typeof w.light === 'number', !!t.light, 'the ambient light is shown where it is part of the state');
+    assert.equal(await p.isVisible('#light-row'), !!t.light);
     const want = { body: t.body, wheels: t.wheels, wheelsUnplugged: String(unplugged) };
     await p.waitForFunction((u) => document.getElementById('world').dataset.wheelsUnplugged === u, want.wheelsUnplugged, { timeout: 3000 });
     const d = await drawnNow(p);

@@ -460,6 +460,9 @@ TEST(HardwareTaskScenes, ThingOneAndTwoShowTheirWorldThingThreeHasNone) {
     ArmScene arm;
     EXPECT_FALSE(make_task(name)->arm_scene(arm)) << name;
   }
+  // Stay-still's state starts with the ambient light, which the page shows as flash's.
+  EXPECT_TRUE(make_task("stay-still")->scene_view().shows_light);
+  EXPECT_FALSE(make_task("drive-to-point")->scene_view().shows_light);
   // The limping robot starts with wheel 1 unplugged; the healthy one with every wheel.
   auto limping = make_task("limping-line-following");
   limping->reset(3);
