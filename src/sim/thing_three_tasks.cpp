@@ -225,7 +225,7 @@ bool PingPongTask::solved(const Learner& learner) const {
 
 namespace {
 
-// The arm seen from above: the base at the centre, as far as the arm and its sonars reach.
+// The arm seen from above: the base at the centre, out a little past the arm's reach.
 SceneView arm_view(const ThingThreeConfig& config, std::vector<std::string> draggable) {
   SceneView view;
   view.centre = {0.0, 0.0};
