@@ -117,7 +117,7 @@ def test_stats_describe_each_learner():
     kernel = train_flash(kernel_flash_learner(), env_seed=1, rewards=20)
     k = kernel.stats()
     assert (k.rewards, k.replay_size, k.hidden_neurons, k.wires, k.actions) == (20, 20, 0, 0, 0)
-    assert k.temperature == 1.0  # the exploration weight
+    assert k.temperature == 1.5  # the exploration weight, KernelQLearnerConfig.exploration
     assert k.uncertainty == kernel.uncertainty and 0.0 <= kernel.uncertainty <= 1.0
     assert repr(kernel) == "<fido.KernelQLearner after 20 rewards: 20 experiences in memory>"
     full = train_flash(kernel_flash_learner(memory_capacity=8), env_seed=1, rewards=20)
