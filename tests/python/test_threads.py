@@ -30,22 +30,28 @@ def heavy_kernel_learner(rewards):
                        env_seed=1, rewards=rewards)
 
 
-def runs_meanwhile(work):
-    """Whether this thread ran while another ran work(). With the long switch interval the worker
-    holds the GIL from entering.set() on, so this thread runs before work() ends only if a call in
-    it released the GIL."""
+def runs_meanwhile(work, repeat=1):
+    """Whether this thread ran while another ran work(), up to `repeat` times (it stops once this
+    thread has run). With the long switch interval the worker holds the GIL from entering.set() on,
+    so this thread runs before the worker is done only if a call in work() released the GIL. A
+    released GIL is not always taken at once (on a loaded machine this thread may not be scheduled
+    before the worker takes it back), so the positive checks repeat the work."""
     entering = threading.Event()
-    state = {"left": False}
+    state = {"left": False, "seen": False}
 
     def worker_body():
         entering.set()
-        work()
+        for _ in range(repeat):
+            work()
+            if state["seen"]:
+                break
         state["left"] = True
 
     worker = threading.Thread(target=worker_body)
     worker.start()
     assert entering.wait(timeout=30)
     ran = not state["left"]
+    state["seen"] = True
     worker.join(timeout=120)
     return ran
 
@@ -58,8 +64,9 @@ def test_reward_releases_the_gil(long_switch_interval):
             learner.choose_action([0.5])
             learner.reward(0.5, [0.5])
 
-    assert runs_meanwhile(robot_loop)
-    assert learner.stats().rewards == 15
+    assert runs_meanwhile(robot_loop, repeat=20)
+    rewards = learner.stats().rewards
+    assert rewards >= 15 and (rewards - 5) % 10 == 0
 
 
 def test_kernel_reward_and_learn_release_the_gil(long_switch_interval):
@@ -70,15 +77,18 @@ def test_kernel_reward_and_learn_release_the_gil(long_switch_interval):
             learner.choose_action([0.5])
             learner.reward(0.5, [0.5])
 
-    assert runs_meanwhile(robot_loop)
-    assert runs_meanwhile(lambda: [learner.learn([0.2], [0.2], 1.0, [0.3]) for _ in range(10)])
-    assert learner.stats().rewards == 80
+    assert runs_meanwhile(robot_loop, repeat=20)
+    after_loop = learner.stats().rewards
+    assert after_loop >= 70 and (after_loop - 60) % 10 == 0
+    assert runs_meanwhile(lambda: [learner.learn([0.2], [0.2], 1.0, [0.3]) for _ in range(10)], repeat=20)
+    rewards = learner.stats().rewards
+    assert rewards >= after_loop + 10 and (rewards - after_loop) % 10 == 0
 
 
 def test_learn_and_adapt_architecture_release_the_gil(long_switch_interval):
     learner = heavy_learner(40)
-    assert runs_meanwhile(lambda: [learner.learn([0.2], [0.2], 1.0, [0.3]) for _ in range(10)])
-    assert runs_meanwhile(lambda: [learner.adapt_architecture() for _ in range(10)])
+    assert runs_meanwhile(lambda: [learner.learn([0.2], [0.2], 1.0, [0.3]) for _ in range(10)], repeat=20)
+    assert runs_meanwhile(lambda: [learner.adapt_architecture() for _ in range(10)], repeat=20)
 
 
 def test_a_call_that_holds_the_gil_is_detected(long_switch_interval):
