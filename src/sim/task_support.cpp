@@ -48,10 +48,14 @@ Vec2 draw_target(Rng& rng, Vec2 centre) {
 
 double draw_heading(Rng& rng) { return kPi - 2.0 * kPi * rng.uniform(); }
 
-void move_target(World& world, Vec2 position, const std::string& task) {
+void require_finite_position(Vec2 position, const std::string& task, const char* what) {
   if (!std::isfinite(position.x) || !std::isfinite(position.y)) {
-    throw std::invalid_argument(task + " move_target: the position is not finite");
+    throw std::invalid_argument(task + " " + what + ": the position is not finite");
   }
+}
+
+void move_target(World& world, Vec2 position, const std::string& task) {
+  require_finite_position(position, task, "move_target");
   world.target.position = position;
 }
 
@@ -77,9 +81,7 @@ SceneView kiwi_view(const World& world, const Motors& motors, double radius,
 }
 
 void move_ball(World& world, Vec2 position, const std::string& task) {
-  if (!std::isfinite(position.x) || !std::isfinite(position.y)) {
-    throw std::invalid_argument(task + " move_ball: the position is not finite");
-  }
+  require_finite_position(position, task, "move_ball");
   world.ball.position = position;
 }
 

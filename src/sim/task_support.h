@@ -59,6 +59,9 @@ inline std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t stream) {
   return seed ^ (0x9E3779B97F4A7C15ULL * (stream + 1));
 }
 
+// Throws std::invalid_argument "<task> <what>: the position is not finite" unless both
+// coordinates of `position` are finite: the check of every move_object.
+void require_finite_position(Vec2 position, const std::string& task, const char* what);
 // Moves world.target to `position` mid-trial (float, drive). Throws std::invalid_argument naming
 // `task` for a non-finite position, leaving the world unchanged.
 void move_target(World& world, Vec2 position, const std::string& task);

@@ -92,7 +92,8 @@ void ThingThree::set_joints(const ArmJoints& joints) {
 void ThingThree::place_ball(const ArmBall& ball) {
   if (!std::isfinite(ball.position.x) || !std::isfinite(ball.position.y) ||
       !std::isfinite(ball.position.z) || !std::isfinite(ball.radius) || ball.radius < 0.0) {
-    throw std::invalid_argument("ThingThree::place_ball: the ball's position or radius is not finite");
+    throw std::invalid_argument(
+        "ThingThree::place_ball: the ball's position or radius is not finite");
   }
   ball_ = ball;
   reading_ = read(&noise_);
@@ -126,7 +127,9 @@ std::size_t ThingThree::move_to(const ArmJoints& target) {
 }
 
 double sonar_yaw(const ThingThreeConfig& config, double base_yaw, std::size_t index) {
-  if (index > 1) throw std::out_of_range("Thing Three has no range sensor " + std::to_string(index));
+  if (index > 1) {
+    throw std::out_of_range("Thing Three has no range sensor " + std::to_string(index));
+  }
   return base_yaw + (index == 0 ? config.sonar_mount_yaw : -config.sonar_mount_yaw);
 }
 

@@ -264,9 +264,7 @@ bool PingPongTask::arm_scene(ArmScene& scene) const {
 SceneView PingPongTask::scene_view() const { return arm_view(config_, {"ball"}); }
 
 Vec3 PingPongTask::reachable_ball(Vec2 position) const {
-  if (!std::isfinite(position.x) || !std::isfinite(position.y)) {
-    throw std::invalid_argument("ping-pong move_object: the position is not finite");
-  }
+  detail::require_finite_position(position, spec_.name, "move_object");
   const double yaw = std::clamp(std::atan2(position.y, position.x), -kMaxBallYaw, kMaxBallYaw);
   const double reach = std::hypot(position.x, position.y);
   // The stance's tool moves away from the base as the elbow straightens; a fine scan of the

@@ -360,9 +360,7 @@ SceneView LineFollowingTask::scene_view() const {
 
 bool LineFollowingTask::move_object(std::string_view object, Vec2 position) {
   if (object != "line") return false;
-  if (!std::isfinite(position.x) || !std::isfinite(position.y)) {
-    throw std::invalid_argument(spec_.name + " move_object: the position is not finite");
-  }
+  detail::require_finite_position(position, spec_.name, "move_object");
   robot_.world().line.point = position;
   return true;
 }

@@ -15,7 +15,6 @@
 #include <string_view>
 #include <vector>
 
-#include "fido/sim/arm_scene.h"
 #include "fido/sim/geometry.h"
 #include "fido/sim/task.h"
 
@@ -85,8 +84,8 @@ class Robot {
   virtual std::string scene_name() const { return {}; }
   // The region of scene() (or of arm_scene(), from above) worth showing.
   virtual sim::SceneView scene_view() const { return {}; }
-  // Moves a world object ("target", "ball", "line") to `position`; false when there is no such object (the
-  // default). Throws std::invalid_argument for a non-finite position.
+  // Moves a world object ("target", "ball", "line") to `position`; false when there is no such
+  // object (the default). Throws std::invalid_argument for a non-finite position.
   virtual bool move_object(std::string_view object, sim::Vec2 position) {
     (void)object;
     (void)position;

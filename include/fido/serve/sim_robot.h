@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "fido/serve/robot.h"
+#include "fido/sim/arm_scene.h"
 #include "fido/sim/geometry.h"
 #include "fido/sim/task.h"
 #include "fido/sim/world.h"
@@ -41,7 +42,8 @@ class SimRobot final : public Robot {
   std::string scene_name() const override { return spec_task_; }
   sim::SceneView scene_view() const override { return task_->scene_view(); }
   // Moves one of scene_view().draggable ("target" and "beacon" are the same point here) to
-  // `position`. Returns false when this task has no such object. Throws std::invalid_argument for a non-finite position.
+  // `position`. Returns false when this task has no such object. Throws std::invalid_argument for
+  // a non-finite position.
   bool move_object(std::string_view object, sim::Vec2 position) override;
   bool unplug_motor(std::size_t motor) override;
 
