@@ -288,7 +288,8 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
       ->check(CLI::Range(0, 65535))
       ->capture_default_str();
   serve_app->add_option("--token", serve.token,
-                        "Access token (default: $FIDO_TOKEN, else a random one)")
+                        "Access token, at least 16 characters (default: $FIDO_TOKEN, else a random "
+                        "one)")
       ->type_name("TOKEN");
   serve_app->add_option("--model", serve.model,
                         "Model file: loaded at start if it exists, saved on changes and at exit")

@@ -15,7 +15,8 @@
 #                   unplugged): the body drawn, what may be dragged, two rewards by hand.
 # support.mjs holds what the suites share.
 # All run, one after the other; the exit status is non-zero when any failed. Run from
-# anywhere; screenshots go to $FIDO_ARTIFACTS (default tests/browser/artifacts/).
+# anywhere; screenshots go to $FIDO_ARTIFACTS (default tests/browser/artifacts/). `npm test --
+# path/to/fido` in tests/browser runs this script (package.json).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 if [ $# -lt 1 ]; then echo "usage: $0 path/to/fido" >&2; exit 2; fi
