@@ -72,6 +72,7 @@ add_library(fido
   src/rl/control_system.cpp
   src/rl/control_system_config.cpp
   src/rl/control_system_io.cpp
+  src/rl/delayed_credit.cpp
   src/rl/discrete_q_learner.cpp
   src/rl/discrete_q_learner_io.cpp
   src/rl/kernel/action_search.cpp
@@ -179,6 +180,7 @@ if(FIDO_BUILD_TOOLS)
     src/bench/bench.cpp
     src/bench/latency_stats.cpp
     src/bench/learners.cpp
+    src/bench/live.cpp
     src/bench/report.cpp
     src/bench/retraining.cpp
     src/bench/run.cpp

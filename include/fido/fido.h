@@ -2,6 +2,7 @@
 #pragma once
 
 #include "fido/control_system.h"
+#include "fido/delayed_credit.h"
 #include "fido/discrete_q_learner.h"
 #include "fido/errors.h"
 #include "fido/kernel_q_learner.h"

@@ -4,3 +4,4 @@ fido_test(learning_test learning_test.cpp LABELS learning)
 # The kernel learner's parts (src/rl/kernel).
 fido_test(kernel_incremental_cholesky_test kernel/incremental_cholesky_test.cpp)
 fido_test(kernel_model_test kernel/kernel_model_test.cpp)
+fido_test(delayed_credit_test delayed_credit_test.cpp)

@@ -1,0 +1,122 @@
+// Credit for rewards that come late (docs/live-training.md): a robot that acts without waiting
+// records each transition with the time its action was taken; a person's reward, given some
+// fraction of a second after what it rates, is applied to the transitions whose action was in force
+// during a window before the reward, through a learner's learn(state, action, reward, next_state).
+//
+// The delay model is TAMER's (Knox & Stone 2009): the delay between an event and the person's
+// reward is uniform over [window_min, window_max]. A transition whose action was taken at a and
+// stayed in force until the next record's action time (the last one: until the reward) has the
+// credit weight
+//   w = |[a, a_next) ∩ [t - window_max, t - window_min]| / (window_max - window_min),
+// the probability that the rated moment fell while it was in force; the weights of a window the
+// records cover sum to 1. config.rule says how a weight enters the learning.
+//
+// Usage, in a loop at the control rate:
+//   fido::DelayedCredit credit;                    // window 0.2-1.0 s
+//   auto action = learner.choose_action(state);    // at time t0
+//   ... act, wait for the next tick, read next_state ...
+//   credit.record(t0, state, action, next_state);
+//   if (person_rewarded) credit.reward(now, r, learner);
+//
+// Times are seconds on any monotone clock the caller picks; the class never reads a clock. Not
+// thread-safe.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "fido/control_system.h"
+#include "fido/kernel_q_learner.h"
+
+namespace fido {
+
+// How a transition's weight w enters its learn() call. Measured with `fido bench --person live`
+// (docs/live-training.md, "The credit rule").
+enum class CreditRule {
+  full,         // every transition with w > 0 learns the whole reward r
+  relative,     // each learns r * w / max(w): the inner ones r, the window's edges less
+  scaled,       // each learns r * w (TAMER's credit; the weights of a covered window sum to 1)
+  most_likely,  // only the transition of largest w learns r (ties: nearest the window's centre)
+};
+
+// "full", "relative", "scaled", "most_likely".
+std::string_view credit_rule_name(CreditRule rule);
+// The rule named `name` (as credit_rule_name writes it). Throws std::invalid_argument otherwise.
+CreditRule parse_credit_rule(std::string_view name);
+
+struct DelayedCreditConfig {
+  double window_min = 0.2;     // seconds: the shortest delay between an action and the reward for it
+  double window_max = 1.0;     // seconds: the longest; window_min < window_max, both >= 0 and finite
+  std::size_t capacity = 512;  // transitions kept at most; the oldest leaves first. In [1, 1e6]
+  CreditRule rule = CreditRule::full;
+  // Throws std::invalid_argument naming the first bad field and its value.
+  void validate() const;
+};
+
+class DelayedCredit {
+ public:
+  using LearnFunction =
+      std::function<void(std::span<const double> state, std::span<const double> action,
+                         double reward, std::span<const double> next_state)>;
+
+  // Throws std::invalid_argument when the config is invalid.
+  explicit DelayedCredit(DelayedCreditConfig config = {});
+
+  // Records that at `time` (seconds on any monotone clock, non-decreasing) the robot in `state`
+  // took `action` and then read `next_state`. Time going backwards (before the last record's; a
+  // record may come after a reward with an earlier time, since next_state is read one tick later),
+  // NaN/inf in any argument, an empty state or action, or sizes that differ from the first
+  // record's (since construction or clear()) throw std::invalid_argument and change nothing.
+  // Record each transition as soon as its next_state is read: a reward reaches only what was
+  // recorded before it.
+  void record(double time, std::span<const double> state, std::span<const double> action,
+              std::span<const double> next_state);
+
+  // Credits `reward` (finite, |r| <= kMaxRewardMagnitude), given at `time` (>= the last record's
+  // and the last reward's time), to the recorded transitions whose action was in force during
+  // [time - window_max, time - window_min] (weight > 0; for every one of them but the window's
+  // oldest, the action time lies in that window), through `learn`, oldest first, by config().rule.
+  // Returns how many it reached (0: none in the window, nothing learned). Bad input throws
+  // std::invalid_argument and changes nothing. An exception from `learn` propagates; the
+  // transitions it had already reached have learned, and nothing else changed (the reward's time
+  // is not taken as the last, last_credited_times() stays).
+  std::size_t reward(double time, double reward, const LearnFunction& learn);
+  std::size_t reward(double time, double reward, ControlSystem& learner);  // learner.learn(...)
+  std::size_t reward(double time, double reward, KernelQLearner& learner);
+
+  // The action times of the transitions the last reward() reached, oldest first (for the page's
+  // timeline); with rule most_likely, the one that learned. Empty before the first reward.
+  const std::vector<double>& last_credited_times() const;
+  // The credit weights of the same transitions (w above, before the rule applies it).
+  const std::vector<double>& last_credited_weights() const;
+
+  std::size_t size() const;
+  // Forgets every transition, the last reward and the recorded sizes; keeps the config.
+  void clear();
+  const DelayedCreditConfig& config() const;
+
+ private:
+  std::size_t slot_of(std::size_t k) const;  // the k-th oldest transition's slot
+  std::size_t stride() const { return 2 * state_dims_ + action_dims_; }
+  void check_reward(double time, double reward) const;
+  // Fills scratch_slots_ and scratch_weights_ with the transitions of positive weight for a
+  // reward at `time`, oldest first.
+  void weigh(double time);
+
+  DelayedCreditConfig config_;
+  std::size_t state_dims_ = 0, action_dims_ = 0;  // 0 until the first record
+  std::vector<double> times_;    // ring of action times, by slot
+  std::vector<double> storage_;  // ring of (state, action, next_state), by slot
+  std::size_t head_ = 0;         // slot of the oldest
+  std::size_t count_ = 0;
+  bool has_record_ = false, has_reward_ = false;
+  double last_record_time_ = 0.0, last_reward_time_ = 0.0;
+  std::vector<double> credited_times_, credited_weights_;
+  std::vector<std::size_t> scratch_slots_;
+  std::vector<double> scratch_weights_, scratch_times_, scratch_credited_weights_;
+};
+
+}  // namespace fido
