@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <charconv>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +16,7 @@
 #include <string>
 #include <string_view>
 
+#include "fido/bench/live.h"
 #include "fido/bench/report.h"
 #include "fido/version.h"
 #include "progress_bar.h"
@@ -37,6 +39,11 @@ struct BenchOptions {
   bool quick = false;
   bool ablate = false;
   bool retrain = false;
+  // --person live (docs/live-training.md): the simulated person who rewards late.
+  std::string person = "lockstep";
+  std::string rate = "10";
+  std::string credit_window = "0.2,1.0";
+  std::string credit_rule = "full";
 };
 
 std::uint64_t parse_count(std::string_view option, const std::string& text, std::uint64_t min) {
@@ -51,6 +58,40 @@ std::uint64_t parse_count(std::string_view option, const std::string& text, std:
                      ", got " + text);
   }
   return value;
+}
+
+// A finite number, all of `text`.
+double parse_number(std::string_view option, const std::string& text) {
+  std::size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (text.empty() || used != text.size() || !std::isfinite(value)) {
+    throw UsageError(std::string(option) + ": '" + text + "' is not a number");
+  }
+  return value;
+}
+
+// --person live's side of the command line.
+bench::LivePersonConfig make_person(const BenchOptions& options) {
+  bench::LivePersonConfig person;
+  person.rate = parse_number("--rate", options.rate);
+  const std::size_t comma = options.credit_window.find(',');
+  if (comma == std::string::npos) {
+    throw UsageError("--credit-window: '" + options.credit_window + "' is not MIN,MAX");
+  }
+  person.credit.window_min = parse_number("--credit-window", options.credit_window.substr(0, comma));
+  person.credit.window_max = parse_number("--credit-window", options.credit_window.substr(comma + 1));
+  try {
+    person.credit.rule = parse_credit_rule(options.credit_rule);
+    person.validate();
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  return person;
 }
 
 std::string join(const std::vector<std::string>& items, std::string_view separator) {
@@ -101,10 +142,16 @@ std::vector<std::string> resolve_tasks(const std::vector<std::string>& requested
 // The kinds of --learner, each plain; then, with --ablate, every ablation of each of them.
 std::vector<bench::LearnerSpec> resolve_learners(const BenchOptions& options) {
   std::vector<bench::LearnerKind> kinds;
+  const bool live = options.person == "live";
   try {
-    kinds = bench::parse_learner_kinds(options.learner);
+    // The live person teaches through learn(), which only the continuous learners have.
+    kinds = bench::parse_learner_kinds(live && options.learner == "all" ? "fido,kernel"
+                                                                         : options.learner);
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--learner: ") + e.what());
+  }
+  if (live && std::find(kinds.begin(), kinds.end(), bench::LearnerKind::discrete) != kinds.end()) {
+    throw UsageError("--learner: discrete has no learn(); --person live runs fido and kernel");
   }
   std::vector<bench::LearnerSpec> learners;
   for (bench::LearnerKind kind : kinds) learners.push_back({kind});
@@ -191,6 +238,37 @@ int run_bench_command(const bench::BenchConfig& config, const BenchOptions& opti
   return kExitOk;
 }
 
+int run_live_bench_command(const bench::BenchConfig& config, const BenchOptions& options,
+                           const Environment& env) {
+  if (config.retrain) throw UsageError("--retrain: not with --person live");
+  if (!options.plot_file.empty()) throw UsageError("--plot: not with --person live");
+  const bench::LivePersonConfig person = make_person(options);
+  const auto start = std::chrono::steady_clock::now();
+  std::optional<ProgressBar> bar;
+  if (env.err_is_terminal) bar.emplace(env.err);
+  const bench::ProgressCallback progress = [&bar](std::size_t done, std::size_t total) {
+    if (bar) bar->update(done, total);
+  };
+  bench::LiveBenchResult result;
+  try {
+    result = bench::run_live_bench(config, person, progress);
+  } catch (...) {
+    if (bar) bar->finish();
+    throw;
+  }
+  if (bar) bar->finish();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  env.out << bench::live_report_text(result);
+  std::ostringstream timing;
+  timing.precision(1);
+  timing << std::fixed << "\nWall time " << seconds << " s on " << config.jobs << " thread"
+         << (config.jobs == 1 ? "" : "s") << ".\n";
+  env.out << timing.str() << std::flush;
+  if (!options.json_file.empty()) write_file(options.json_file, bench::live_bench_json(result));
+  return kExitOk;
+}
+
 // CLI11's messages are one line already; make sure of it.
 std::string one_line(std::string text) {
   std::replace(text.begin(), text.end(), '\n', ' ');
@@ -261,6 +339,27 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
   bench_app->add_flag("--retrain", options.retrain,
                       "Also measure retraining: after each run's first solve, mirror the task's "
                       "actions and count the rewards to solve it again, beside a fresh learner");
+  bench_app->add_option("--person", options.person,
+                        "Who gives the rewards: lockstep (the protocol: the learner waits for each "
+                        "one) or live (acts at --rate without waiting; a reward every 1 +- 0.3 s for "
+                        "the action 0.3-0.9 s before, through DelayedCredit; fido and kernel only; "
+                        "lockstep's figures beside)")
+      ->check(CLI::IsMember({"lockstep", "live"}))
+      ->capture_default_str();
+  bench_app->add_option("--rate", options.rate, "--person live: control steps per second")
+      ->type_name("HZ")
+      ->capture_default_str();
+  bench_app->add_option("--credit-window", options.credit_window,
+                        "--person live: the learner credits a reward to the actions in force MIN "
+                        "to MAX seconds before it")
+      ->type_name("MIN,MAX")
+      ->capture_default_str();
+  bench_app->add_option("--credit-rule", options.credit_rule,
+                        "--person live: how a transition's credit weight enters its learn(): full, "
+                        "relative, scaled or most_likely (include/fido/delayed_credit.h)")
+      ->check(CLI::IsMember({"full", "relative", "scaled", "most_likely"}))
+      ->type_name("RULE")
+      ->capture_default_str();
 
   ServeOptions serve;
   CLI::App* serve_app = app.add_subcommand(
@@ -350,6 +449,7 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
 
   try {
     const bench::BenchConfig config = make_config(options, *runs_option, registry, env);
+    if (options.person == "live") return run_live_bench_command(config, options, env);
     return run_bench_command(config, options, env);
   } catch (const UsageError& e) {
     env.err << "fido bench: error: " << one_line(e.what()) << " (see fido bench --help)\n";

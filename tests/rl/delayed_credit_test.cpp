@@ -55,15 +55,16 @@ TEST(DelayedCredit, DefaultsAreTheIssuesWindow) {
 
 TEST(DelayedCredit, FullRuleReachesTheActionsInForceDuringTheWindow) {
   DelayedCredit credit;
-  record_ticks(credit, 30);  // actions at 0.0, 0.1, ..., 2.9
+  record_ticks(credit, 21);  // actions at 0.0, 0.1, ..., 2.0
   Recorder recorder;
   // Window [1.05, 1.85]: the actions taken at 1.0 (in force until 1.1) through 1.8.
   EXPECT_EQ(credit.reward(2.05, 0.5, recorder.function()), 9u);
   ASSERT_EQ(recorder.calls.size(), 9u);
   for (std::size_t i = 0; i < 9; ++i) {
-    EXPECT_EQ(recorder.calls[i].state, std::vector<double>{10.0 + i});
-    EXPECT_NEAR(recorder.calls[i].action[0], (10.0 + i) / 10.0, 1e-12);
-    EXPECT_EQ(recorder.calls[i].next, std::vector<double>{11.0 + i});
+    const double k = 10.0 + static_cast<double>(i);
+    EXPECT_EQ(recorder.calls[i].state, std::vector<double>{k});
+    EXPECT_NEAR(recorder.calls[i].action[0], k / 10.0, 1e-12);
+    EXPECT_EQ(recorder.calls[i].next, std::vector<double>{k + 1.0});
     EXPECT_EQ(recorder.calls[i].reward, 0.5);
   }
   const auto& times = credit.last_credited_times();
@@ -74,7 +75,7 @@ TEST(DelayedCredit, FullRuleReachesTheActionsInForceDuringTheWindow) {
 
 TEST(DelayedCredit, WindowEdgesAreExact) {
   DelayedCredit credit;
-  record_ticks(credit, 30);
+  record_ticks(credit, 21);
   Recorder recorder;
   // Window [1.0, 1.8] exactly on action times: 1.0 .. 1.7 are in force inside it; the action at
   // 1.8 starts at the window's end and the one at 0.9 ends at its start, so neither is reached.
@@ -85,7 +86,7 @@ TEST(DelayedCredit, WindowEdgesAreExact) {
 
 TEST(DelayedCredit, UniformWeightsCoverTheWindow) {
   DelayedCredit credit;
-  record_ticks(credit, 30);
+  record_ticks(credit, 21);
   Recorder recorder;
   credit.reward(2.05, 1.0, recorder.function());
   const auto& w = credit.last_credited_weights();
@@ -101,7 +102,7 @@ TEST(DelayedCredit, UniformWeightsCoverTheWindow) {
 
 TEST(DelayedCredit, ScaledRuleGivesRewardTimesWeight) {
   DelayedCredit credit(with_rule(CreditRule::scaled));
-  record_ticks(credit, 30);
+  record_ticks(credit, 21);
   Recorder recorder;
   credit.reward(2.05, 0.8, recorder.function());
   ASSERT_EQ(recorder.calls.size(), 9u);
@@ -111,7 +112,7 @@ TEST(DelayedCredit, ScaledRuleGivesRewardTimesWeight) {
 
 TEST(DelayedCredit, RelativeRuleGivesTheInnerOnesTheWholeReward) {
   DelayedCredit credit(with_rule(CreditRule::relative));
-  record_ticks(credit, 30);
+  record_ticks(credit, 21);
   Recorder recorder;
   credit.reward(2.05, -0.8, recorder.function());
   ASSERT_EQ(recorder.calls.size(), 9u);
@@ -122,7 +123,7 @@ TEST(DelayedCredit, RelativeRuleGivesTheInnerOnesTheWholeReward) {
 
 TEST(DelayedCredit, MostLikelyRuleTeachesOnlyTheCentralAction) {
   DelayedCredit credit(with_rule(CreditRule::most_likely));
-  record_ticks(credit, 30);
+  record_ticks(credit, 21);
   Recorder recorder;
   // Window [1.05, 1.85], centre 1.45: the action at 1.4 covers it.
   EXPECT_EQ(credit.reward(2.05, 1.0, recorder.function()), 1u);
@@ -287,11 +288,11 @@ TEST_F(DelayedCreditBadInput, RewardTimeBeforeTheLastRecordThrows) {
 
 TEST_F(DelayedCreditBadInput, RewardTimeBeforeTheLastRewardThrows) {
   Recorder recorder;
-  EXPECT_EQ(credit.reward(1.0, 1.0, recorder.function()), 9u);
+  EXPECT_EQ(credit.reward(1.0, 1.0, recorder.function()), 8u);  // 0.0 .. 0.7 in [0.0, 0.8]
   recorder.calls.clear();
   EXPECT_THROW(credit.reward(0.95, 1.0, recorder.function()), std::invalid_argument);
   EXPECT_TRUE(recorder.calls.empty());
-  EXPECT_EQ(credit.last_credited_times().size(), 9u);
+  EXPECT_EQ(credit.last_credited_times().size(), 8u);
   expect_unchanged();
 }
 
