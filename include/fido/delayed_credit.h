@@ -51,7 +51,7 @@ struct DelayedCreditConfig {
   double window_min = 0.2;     // seconds: the shortest delay between an action and the reward for it
   double window_max = 1.0;     // seconds: the longest; window_min < window_max, both >= 0 and finite
   std::size_t capacity = 512;  // transitions kept at most; the oldest leaves first. In [1, 1e6]
-  CreditRule rule = CreditRule::full;
+  CreditRule rule = CreditRule::relative;  // chosen by measurement (docs/live-training.md)
   // Throws std::invalid_argument naming the first bad field and its value.
   void validate() const;
 };
