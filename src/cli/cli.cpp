@@ -43,7 +43,7 @@ struct BenchOptions {
   std::string person = "lockstep";
   std::string rate = "10";
   std::string credit_window = "0.2,1.0";
-  std::string credit_rule = "full";
+  std::string credit_rule = "relative";
 };
 
 std::uint64_t parse_count(std::string_view option, const std::string& text, std::uint64_t min) {

@@ -49,12 +49,13 @@ TEST(DelayedCredit, DefaultsAreTheIssuesWindow) {
   EXPECT_EQ(credit.config().window_min, 0.2);
   EXPECT_EQ(credit.config().window_max, 1.0);
   EXPECT_EQ(credit.config().capacity, 512u);
+  EXPECT_EQ(credit.config().rule, CreditRule::relative);
   EXPECT_EQ(credit.size(), 0u);
   EXPECT_TRUE(credit.last_credited_times().empty());
 }
 
 TEST(DelayedCredit, FullRuleReachesTheActionsInForceDuringTheWindow) {
-  DelayedCredit credit;
+  DelayedCredit credit(with_rule(CreditRule::full));
   record_ticks(credit, 21);  // actions at 0.0, 0.1, ..., 2.0
   Recorder recorder;
   // Window [1.05, 1.85]: the actions taken at 1.0 (in force until 1.1) through 1.8.
