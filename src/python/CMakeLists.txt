@@ -43,6 +43,7 @@ set(fido_python_dir ${PROJECT_BINARY_DIR}/python/fido)
 # by bench/python/binding_overhead.py).
 pybind11_add_module(fido_python MODULE NO_EXTRAS
   convert.cpp
+  delayed_credit.cpp
   learner_interface.cpp
   learners.cpp
   module.cpp

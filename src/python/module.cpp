@@ -23,6 +23,7 @@ PYBIND11_MODULE(_fido, m) {
       "name, or '<memory>' for bytes.";
   set_public_module(model_error, "fido");
   fido::python::bind_learners(m);
+  fido::python::bind_delayed_credit(m);
   auto sim = m.def_submodule("_sim");
   fido::python::bind_sim(sim);
 }

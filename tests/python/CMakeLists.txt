@@ -42,3 +42,4 @@ add_test(NAME python_bench_smoke_kernel
                  --learner kernel)
 set_tests_properties(python_bench_smoke_kernel PROPERTIES ENVIRONMENT "${fido_pytest_env}"
                      LABELS python)
+fido_pytest(python_delayed_credit test_delayed_credit.py)

@@ -33,7 +33,7 @@ def test_the_package_ships_its_stubs():
 
 @pytest.mark.parametrize("stub,module,names", [
     ("__init__.pyi", fido, ["Learner", "LearnerStats", "ControlSystem", "DiscreteQLearner", "KernelQLearner",
-                                  "ModelError"]),
+                                  "ModelError", "DelayedCredit"]),
     ("sim.pyi", fido.sim, ["Task"]),
 ])
 def test_stub_classes_have_the_runtime_methods(stub, module, names):

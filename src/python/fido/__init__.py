@@ -21,6 +21,7 @@ model data raises ModelError.
 
 from ._fido import (
     ControlSystem,
+    DelayedCredit,
     DiscreteQLearner,
     KernelQLearner,
     Learner,
@@ -35,6 +36,7 @@ from . import sim
 
 __all__ = [
     "ControlSystem",
+    "DelayedCredit",
     "DiscreteQLearner",
     "KernelQLearner",
     "Learner",

@@ -1,7 +1,7 @@
 # Type stubs of the fido package (the C++ extension fido._fido, re-exported). The keyword defaults
 # are the C++ config structs' defaults; tests/python/test_stubs.py checks that they still agree.
 import os
-from typing import Any, Literal, Sequence, TypedDict, Union
+from typing import Any, Callable, Literal, Sequence, TypedDict, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -190,6 +190,33 @@ class KernelQLearner(Learner):
     def __deepcopy__(self, memo: dict[int, Any]) -> KernelQLearner: ...
 
 AnyLearner = Union[ControlSystem, DiscreteQLearner, KernelQLearner]
+
+CreditRule = Literal["full", "relative", "scaled", "most_likely"]
+
+class DelayedCredit:
+    """Credit for late rewards: a reward at time t reaches the transitions in force during
+    [t - window_max, t - window_min] seconds (include/fido/delayed_credit.h)."""
+    def __init__(
+        self,
+        *,
+        window_min: float = 0.2,
+        window_max: float = 1.0,
+        capacity: int = 512,
+        rule: CreditRule = "relative",
+    ) -> None: ...
+    def record(self, time: float, state: Vector, action: Vector, next_state: Vector) -> None: ...
+    def reward(
+        self,
+        time: float,
+        reward: float,
+        learner: Union[ControlSystem, KernelQLearner, Callable[[npt.NDArray[np.float64], npt.NDArray[np.float64], float, npt.NDArray[np.float64]], Any]],
+    ) -> int: ...
+    def last_credited_times(self) -> list[float]: ...
+    def last_credited_weights(self) -> list[float]: ...
+    def size(self) -> int: ...
+    def clear(self) -> None: ...
+    @property
+    def config(self) -> dict[str, Any]: ...
 
 def action_grid(action_min: Vector, action_max: Vector, levels: int) -> npt.NDArray[np.float64]: ...
 def load_learner(path: PathLike) -> AnyLearner: ...

@@ -1,0 +1,77 @@
+# fido.DelayedCredit: late rewards credited to the transitions of a window before them.
+import math
+
+import pytest
+
+import fido
+
+
+def record_ticks(credit, ticks):
+    """Actions at 10 Hz from t = 0: state [k / 10], action [k / 20], next state [(k + 1) / 10]."""
+    for k in range(ticks):
+        credit.record(0.1 * k, [k / 10], [k / 20], [(k + 1) / 10])
+
+
+def test_credits_a_kernel_learner_through_learn():
+    learner = fido.KernelQLearner(state_dims=1, action_min=[0.0], action_max=[1.0], seed=3)
+    credit = fido.DelayedCredit()
+    record_ticks(credit, 21)
+    assert credit.size() == 21
+    # Window [1.05, 1.85]: the actions taken at 1.0 .. 1.8.
+    assert credit.reward(2.05, 0.5, learner) == 9
+    assert learner.stats().rewards == 9
+    times = credit.last_credited_times()
+    assert len(times) == 9 and math.isclose(times[0], 1.0) and math.isclose(times[-1], 1.8)
+    assert math.isclose(sum(credit.last_credited_weights()), 1.0)
+
+
+def test_credits_a_control_system_and_a_callable():
+    fido_learner = fido.ControlSystem(state_dims=1, action_min=[0.0], action_max=[1.0], seed=3)
+    credit = fido.DelayedCredit(window_min=0.1, window_max=0.5, rule="most_likely")
+    record_ticks(credit, 10)
+    assert credit.reward(1.0, 1.0, fido_learner) == 1
+    assert fido_learner.stats().rewards == 1
+    calls = []
+    record_ticks_later = [credit.record(1.0 + 0.1 * k, [0.5], [0.5], [0.5]) for k in range(10)]
+    assert record_ticks_later
+    assert credit.reward(2.0, -0.5, lambda s, a, r, n: calls.append((list(s), list(a), r, list(n)))) == 1
+    assert calls == [([0.5], [0.5], -0.5, [0.5])]
+    assert credit.config == {"window_min": 0.1, "window_max": 0.5, "capacity": 512, "rule": "most_likely"}
+
+
+@pytest.mark.parametrize("keywords", [
+    dict(window_min=1.0, window_max=1.0),
+    dict(window_min=-0.1),
+    dict(window_max=float("nan")),
+    dict(capacity=0),
+    dict(rule="best"),
+])
+def test_a_bad_config_raises_value_error(keywords):
+    with pytest.raises(ValueError):
+        fido.DelayedCredit(**keywords)
+
+
+def test_bad_input_raises_value_error_and_changes_nothing():
+    learner = fido.KernelQLearner(state_dims=1, action_min=[0.0], action_max=[1.0], seed=3)
+    credit = fido.DelayedCredit()
+    record_ticks(credit, 10)
+    bad = [
+        lambda: credit.record(0.5, [0.0], [0.0], [0.0]),           # time going backwards
+        lambda: credit.record(float("nan"), [0.0], [0.0], [0.0]),
+        lambda: credit.record(2.0, [float("nan")], [0.0], [0.0]),
+        lambda: credit.record(2.0, [0.0, 1.0], [0.0], [0.0, 1.0]),  # another state size
+        lambda: credit.reward(0.5, 1.0, learner),                   # before the last record
+        lambda: credit.reward(2.0, float("inf"), learner),
+        lambda: credit.reward(float("nan"), 1.0, learner),
+    ]
+    for call in bad:
+        with pytest.raises(ValueError):
+            call()
+    assert credit.size() == 10
+    assert learner.stats().rewards == 0
+    with pytest.raises(ValueError):  # the discrete learner has no learn()
+        credit.reward(1.05, 1.0, fido.DiscreteQLearner(state_dims=1, actions=[[0.0], [1.0]]))
+    with pytest.raises(TypeError):
+        credit.reward(1.05, 1.0, 42)
+    assert credit.reward(1.05, 1.0, learner) == 9
+    assert credit.config["rule"] == "relative"
