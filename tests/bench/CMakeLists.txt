@@ -4,8 +4,9 @@ fido_test(bench_statistics_test statistics_test.cpp)
 fido_test(bench_bench_test bench_test.cpp)
 fido_test(bench_report_test report_test.cpp)
 fido_test(bench_retraining_test retraining_test.cpp)
+fido_test(bench_live_test live_test.cpp)
 foreach(t bench_run_test bench_statistics_test bench_bench_test bench_report_test
-          bench_retraining_test)
+          bench_retraining_test bench_live_test)
   target_link_libraries(${t} PRIVATE fido::bench nlohmann_json::nlohmann_json)
 endforeach()
 

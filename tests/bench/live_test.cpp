@@ -1,0 +1,92 @@
+// The simulated late person (fido bench --person live) on a fake task: the reward timing it
+// promises, determinism across --jobs, and the fields it reports.
+#include "fido/bench/live.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <memory>
+#include <stdexcept>
+
+#include "bench/fake_tasks.h"
+#include "fido/bench/learners.h"
+
+namespace fido::bench {
+namespace {
+
+BenchConfig copy_config(std::size_t jobs) {
+  BenchConfig config;
+  config.tasks = {"copy"};
+  config.learners = {{LearnerKind::kernel}, {LearnerKind::fido}};
+  config.runs = 3;
+  config.cap = 15;
+  config.jobs = jobs;
+  config.make_task = [](std::string_view) { return std::make_unique<testing::CopyTask>(); };
+  return config;
+}
+
+TEST(LivePerson, RewardsComeEverySecondPlusMinusAThirdForAnActionAFewTenthsBefore) {
+  testing::CopyTask task;
+  sim::TaskSpec spec = task.spec();
+  auto learner = make_learner({LearnerKind::kernel}, spec, 5);
+  const LiveRunResult run = run_live(task, *learner, LivePersonConfig{}, 60, 5);
+  ASSERT_GE(run.delays.size(), 20u);
+  for (double d : run.delays) {
+    EXPECT_GE(d, 0.3);
+    EXPECT_LT(d, 0.9);
+  }
+  for (double i : run.intervals) {
+    EXPECT_GE(i, 0.7 - 1e-9);
+    EXPECT_LE(i, 1.3 + 1e-9);
+  }
+  // At 10 Hz with the default window each reward reaches about 8 or 9 transitions.
+  const double per_reward = static_cast<double>(run.learn_calls) / static_cast<double>(run.rewards_run);
+  EXPECT_GT(per_reward, 7.0);
+  EXPECT_LT(per_reward, 10.0);
+}
+
+TEST(LivePerson, FiguresDoNotDependOnJobs) {
+  const LiveBenchResult one = run_live_bench(copy_config(1), LivePersonConfig{});
+  const LiveBenchResult two = run_live_bench(copy_config(2), LivePersonConfig{});
+  ASSERT_EQ(one.results.size(), 2u);
+  for (std::size_t i = 0; i < one.results.size(); ++i) {
+    EXPECT_EQ(one.results[i].rewards, two.results[i].rewards);
+    EXPECT_EQ(one.results[i].seconds, two.results[i].seconds);
+    EXPECT_EQ(one.results[i].lockstep, two.results[i].lockstep);
+  }
+  EXPECT_EQ(live_bench_json(one), live_bench_json(two));
+}
+
+TEST(LivePerson, ReportsRewardsSecondsAndLockstepBeside) {
+  const LiveBenchResult result = run_live_bench(copy_config(2), LivePersonConfig{});
+  const LivePairSummary* kernel = result.find("copy", "kernel");
+  ASSERT_NE(kernel, nullptr);
+  EXPECT_EQ(kernel->runs, 3u);
+  EXPECT_EQ(kernel->rewards.size(), 3u);
+  EXPECT_EQ(kernel->lockstep.size(), 3u);
+  EXPECT_GT(kernel->mean_learn_calls_per_reward, 0.0);
+  const std::string text = live_report_text(result);
+  for (const char* field : {"median", "p90", "median s", "lockstep", "ratio", "learns/rwd"}) {
+    EXPECT_NE(text.find(field), std::string::npos) << field;
+  }
+  const std::string json = live_bench_json(result);
+  for (const char* field : {"\"median_rewards\"", "\"median_seconds\"",
+                            "\"lockstep_median_rewards\"", "\"credit_rule\": \"relative\""}) {
+    EXPECT_NE(json.find(field), std::string::npos) << field;
+  }
+}
+
+TEST(LivePerson, RefusesALearnerWithoutLearnAndABadPerson) {
+  BenchConfig config = copy_config(1);
+  config.learners = {{LearnerKind::discrete}};
+  EXPECT_THROW(run_live_bench(config, LivePersonConfig{}), std::invalid_argument);
+  LivePersonConfig person;
+  person.delay_max = person.delay_min;
+  EXPECT_THROW(run_live_bench(copy_config(1), person), std::invalid_argument);
+  person = {};
+  person.rate = 0.0;
+  EXPECT_THROW(person.validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace fido::bench
