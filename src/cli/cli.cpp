@@ -377,6 +377,13 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
       ->check(CLI::Range(1, 60000))
       ->type_name("MS")
       ->capture_default_str();
+  serve_app->add_option("--sensor-tolerance", serve.sensor_tolerance,
+                        "A real robot's reading at most this share of its sensor's declared range "
+                        "outside it is clamped into the range (and counted in the status); farther "
+                        "out it is a fault")
+      ->check(CLI::Range(0.0, 1.0))
+      ->type_name("F")
+      ->capture_default_str();
   serve_app->add_option("--task", serve.task,
                         "The simulator's task (" + join(registry.names, ", ") + ")")
       ->type_name("NAME")
@@ -416,6 +423,17 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
                       "The task's taskmaster gives the rewards (a hands-free demo)");
   serve_app->add_option("--mode", serve.mode, "Mode at start")
       ->check(CLI::IsMember({"train", "run", "paused"}))
+      ->capture_default_str();
+  serve_app->add_option("--pace", serve.pace,
+                        "lockstep: train mode waits for a reward after each K actions (the "
+                        "paper's); live: the robot keeps acting at --rate and each reward is "
+                        "credited to the actions of a moment before it (docs/live-training.md)")
+      ->check(CLI::IsMember({"lockstep", "live"}))
+      ->capture_default_str();
+  serve_app->add_option("--credit-window", serve.credit_window,
+                        "--pace live: a reward is credited to the actions taken MIN to MAX "
+                        "seconds before it")
+      ->type_name("MIN,MAX")
       ->capture_default_str();
   serve_app->add_option("--seed", serve.seed, "Seed of a new model and of the simulator")
       ->capture_default_str();

@@ -6,6 +6,7 @@
 #include <pthread.h>
 #include <signal.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -49,6 +50,30 @@ std::string url_host(const std::string& host) {
   return host;
 }
 
+// --credit-window MIN,MAX: two numbers of seconds, 0 <= MIN < MAX.
+DelayedCreditConfig credit_window(const std::string& text) {
+  const auto comma = text.find(',');
+  DelayedCreditConfig c;
+  std::size_t used_min = 0, used_max = 0;
+  bool ok = comma != std::string::npos;
+  if (ok) {
+    try {
+      const std::string min = text.substr(0, comma), max = text.substr(comma + 1);
+      c.window_min = std::stod(min, &used_min);
+      c.window_max = std::stod(max, &used_max);
+      ok = used_min == min.size() && used_max == max.size();
+    } catch (const std::exception&) {
+      ok = false;
+    }
+  }
+  if (!ok) throw UsageError("--credit-window must be MIN,MAX in seconds (e.g. 0.2,1.0), not '" + text + "'");
+  if (!(std::isfinite(c.window_min) && std::isfinite(c.window_max) && c.window_min >= 0.0 &&
+        c.window_min < c.window_max)) {
+    throw UsageError("--credit-window needs 0 <= MIN < MAX, finite, got '" + text + "'");
+  }
+  return c;
+}
+
 // The session's options as the command line gave them. CLI11 checked each range as it parsed;
 // SessionConfig::validate() is the one check of the whole, where the session consumes it.
 serve::SessionConfig session_config(const ServeOptions& o) {
@@ -63,6 +88,10 @@ serve::SessionConfig session_config(const ServeOptions& o) {
   if (!mode) throw UsageError("--mode must be train, run or paused");
   c.initial_mode = *mode;
   c.seed = o.seed;
+  const auto pace = serve::parse_pace(o.pace);
+  if (!pace) throw UsageError("--pace must be lockstep or live");
+  c.pace = *pace;
+  c.credit = credit_window(o.credit_window);
   if (!o.learner.empty()) {
     const auto kind = serve::parse_learner_kind(o.learner);
     if (!kind) throw UsageError("--learner must be kernel or fido");
@@ -93,6 +122,7 @@ std::unique_ptr<serve::Robot> open_robot(const ServeOptions& options, const Envi
   }
   serve::ProtocolRobotOptions robot_options;
   robot_options.answer_timeout = std::chrono::milliseconds(options.robot_timeout_ms);
+  robot_options.sensor_tolerance = options.sensor_tolerance;
   // The robot's stderr lines arrive on a thread of their own.
   robot_options.log = [&log = env.err](std::string_view line) {
     static std::mutex mutex;

@@ -11,6 +11,7 @@ struct Environment;
 struct ServeOptions {
   std::string robot = "sim";  // sim, exec:COMMAND, serial:DEVICE[,baud=N] or tcp:HOST:PORT
   int robot_timeout_ms = 500;
+  double sensor_tolerance = 0.02;  // a share of each sensor's range, [0, 1]
   std::string task = "drive";
   std::string host = "127.0.0.1";
   int port = 8080;
@@ -22,6 +23,8 @@ struct ServeOptions {
   std::uint64_t actions_per_reward = 0;  // 0: not given, the robot's own (its task's)
   bool autoreward = false;
   std::string mode = "train";
+  std::string pace = "lockstep";         // lockstep or live
+  std::string credit_window = "0.2,1.0";  // live: MIN,MAX seconds
   std::uint64_t seed = 0;
   bool quiet_qr = false;  // no QR code (scripts, tests)
 };

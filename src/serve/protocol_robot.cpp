@@ -1,5 +1,6 @@
 #include "fido/serve/protocol_robot.h"
 
+#include <memory>
 #include <stdexcept>
 #include <utility>
 
@@ -102,13 +103,19 @@ std::string_view RobotAddress::transport() const {
 }
 
 ProtocolRobot::ProtocolRobot(RobotAddress address, ProtocolRobotOptions options)
-    : address_(std::move(address)), options_(std::move(options)) {
+    : address_(std::move(address)),
+      options_(std::move(options)),
+      interrupter_(std::make_unique<Interrupter>()) {
   using std::chrono::milliseconds;
   if (options_.answer_timeout < milliseconds(1) || options_.answer_timeout > milliseconds(60000)) {
     throw std::invalid_argument("the robot's answer timeout must be in [1, 60000] ms");
   }
   if (options_.hello_timeout < milliseconds(1) || options_.hello_timeout > milliseconds(600000)) {
     throw std::invalid_argument("the robot's hello timeout must be in [1, 600000] ms");
+  }
+  if (!(options_.sensor_tolerance >= 0.0 && options_.sensor_tolerance <= 1.0)) {
+    throw std::invalid_argument("the sensor tolerance must be in [0, 1], got " +
+                                std::to_string(options_.sensor_tolerance));
   }
   connect();
   spec_ = spec_of(hello_, address_.transport());
@@ -120,7 +127,8 @@ ProtocolRobot::~ProtocolRobot() {
 }
 
 void ProtocolRobot::connect() {
-  link_ = open_robot_link(address_, options_.hello_timeout, options_.log);
+  answer_pending_ = false;
+  link_ = open_robot_link(address_, options_.hello_timeout, options_.log, interrupter_.get());
   const auto deadline = Clock::now() + options_.hello_timeout;
   try {
     std::string line;
@@ -136,10 +144,15 @@ void ProtocolRobot::connect() {
       throw RobotFault("no first sense line within " + ms(options_.hello_timeout) +
                        " of connecting");
     }
-    const protocol::Sense first = protocol::parse_sense(line, hello);
+    const protocol::Sense first = protocol::parse_sense(line, hello, options_.sensor_tolerance);
+    clamped_ += first.clamped;
     hello_ = std::move(hello);
     raw_ = first.values;
     reward_.reset();  // a reward before any action rewards nothing
+  } catch (const RobotInterrupted&) {
+    link_->close();  // interrupted too: kills an exec: program at once
+    link_.reset();
+    throw;
   } catch (const std::exception& e) {
     link_->close();
     link_.reset();
@@ -172,6 +185,21 @@ void ProtocolRobot::reconnect() {
   spec_ = std::move(fresh);
 }
 
+void ProtocolRobot::interrupt() noexcept { interrupter_->raise(); }
+
+void ProtocolRobot::clear_interrupt() noexcept { interrupter_->clear(); }
+
+void ProtocolRobot::drop_late_answer() {
+  try {
+    link_->read_line(Clock::now() + options_.answer_timeout);
+  } catch (const RobotTimeout&) {
+    fault("no answer within " + ms(options_.answer_timeout) + " to an act a STOP cut short");
+  } catch (const RobotFault& e) {
+    fault(e.what());
+  }
+  answer_pending_ = false;
+}
+
 std::vector<double> ProtocolRobot::sense() {
   if (!link_) throw RobotFault(address_.text + ": the robot is not connected");
   return normalised_;
@@ -198,6 +226,8 @@ void ProtocolRobot::act(std::span<const double> action) {
   }
   const std::string request = protocol::act_line(action);
   std::string answer;
+  if (interrupter_->raised()) throw RobotInterrupted("interrupted by STOP");
+  if (answer_pending_) drop_late_answer();
   try {
     // Anything waiting now was not asked for: a robot that floods, or one that went away.
     if (link_->has_unread()) {
@@ -210,7 +240,12 @@ void ProtocolRobot::act(std::span<const double> action) {
       fault("the robot sent a line Fido did not ask for: " + protocol::quote(extra));
     }
     link_->write_line(request, Clock::now() + options_.answer_timeout);
-    answer = link_->read_line(Clock::now() + options_.answer_timeout);
+    try {
+      answer = link_->read_line(Clock::now() + options_.answer_timeout);
+    } catch (const RobotInterrupted&) {
+      answer_pending_ = true;
+      throw;
+    }
   } catch (const RobotTimeout&) {
     fault("no answer within " + ms(options_.answer_timeout) + " to " + request);
   } catch (const RobotFault& e) {
@@ -218,10 +253,11 @@ void ProtocolRobot::act(std::span<const double> action) {
   }
   protocol::Sense sense;
   try {
-    sense = protocol::parse_sense(answer, hello_);
+    sense = protocol::parse_sense(answer, hello_, options_.sensor_tolerance);
   } catch (const protocol::ProtocolError& e) {
     fault(e.what());
   }
+  clamped_ += sense.clamped;
   raw_ = std::move(sense.values);
   normalise_readings();
   reward_ = sense.reward;

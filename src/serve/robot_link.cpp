@@ -46,19 +46,27 @@ int poll_timeout(Clock::time_point deadline) {
   return static_cast<int>(std::clamp<long long>(left, 0, 60'000));
 }
 
-// Waits for `events` on `fd` until `deadline`: false on timeout.
-bool wait_for(int fd, short events, Clock::time_point deadline) {
+enum class Wait { ready, timeout, interrupted };
+
+// Waits for `events` on `fd` until `deadline`, or until `interrupter` (may be null) is raised.
+Wait wait_for(int fd, short events, Clock::time_point deadline, const Interrupter* interrupter) {
   for (;;) {
-    pollfd p{fd, events, 0};
-    const int n = poll(&p, 1, poll_timeout(deadline));
-    if (n > 0) return true;
+    if (interrupter != nullptr && interrupter->raised()) return Wait::interrupted;
+    pollfd p[2] = {{fd, events, 0}, {interrupter ? interrupter->fd() : -1, POLLIN, 0}};
+    const int n = poll(p, interrupter ? 2 : 1, poll_timeout(deadline));
+    if (n > 0) {
+      if (p[0].revents != 0) return Wait::ready;
+      continue;  // the interrupter: checked at the top
+    }
     if (n == 0) {
-      if (Clock::now() >= deadline) return false;
+      if (Clock::now() >= deadline) return Wait::timeout;
       continue;
     }
     if (errno != EINTR) throw RobotFault(std::string("poll: ") + errno_text(errno));
   }
 }
+
+[[noreturn]] void interrupted() { throw RobotInterrupted("interrupted by STOP"); }
 
 // write() with SIGPIPE blocked on this thread, so that a robot that went away is an EPIPE here
 // rather than a signal that ends the program; a SIGPIPE it raised is taken back before returning.
@@ -148,6 +156,8 @@ class ProcessLink final : public RobotLink {
   }
 
  private:
+  // Waits up to `limit` for the program to exit; a raised interrupter (a STOP) cuts the wait
+  // short, so that the program is killed rather than waited for.
   bool wait_exit(std::chrono::milliseconds limit) noexcept {
     if (exited_) return true;
     const auto deadline = Clock::now() + limit;
@@ -160,6 +170,7 @@ class ProcessLink final : public RobotLink {
       }
       if (r < 0 && errno != EINTR) return exited_ = true;  // not our child any more
       if (Clock::now() >= deadline) return false;
+      if (interrupter_ != nullptr && interrupter_->raised()) return false;
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
   }
@@ -287,7 +298,8 @@ std::unique_ptr<RobotLink> open_serial(const RobotAddress& address) {
 }
 
 std::unique_ptr<RobotLink> connect_tcp(const RobotAddress& address,
-                                       std::chrono::milliseconds timeout) {
+                                       std::chrono::milliseconds timeout,
+                                       const Interrupter* interrupter) {
   addrinfo hints{};
   hints.ai_family = AF_UNSPEC;
   hints.ai_socktype = SOCK_STREAM;
@@ -309,7 +321,20 @@ std::unique_ptr<RobotLink> connect_tcp(const RobotAddress& address,
       error = errno;
       if (error == EINPROGRESS) {
         error = ETIMEDOUT;
-        if (wait_for(fd, POLLOUT, deadline)) {
+        Wait w = Wait::timeout;
+        try {
+          w = wait_for(fd, POLLOUT, deadline, interrupter);
+        } catch (...) {
+          ::close(fd);
+          freeaddrinfo(found);
+          throw;
+        }
+        if (w == Wait::interrupted) {
+          ::close(fd);
+          freeaddrinfo(found);
+          interrupted();
+        }
+        if (w == Wait::ready) {
           socklen_t size = sizeof error;
           getsockopt(fd, SOL_SOCKET, SO_ERROR, &error, &size);
         }
@@ -357,6 +382,7 @@ void RobotLink::write_line(std::string_view line, Clock::time_point deadline) {
   std::string data(line);
   data += '\n';
   std::size_t sent = 0;
+  if (interrupter_ != nullptr && interrupter_->raised()) interrupted();
   while (sent < data.size()) {
     const ssize_t n = write_without_sigpipe(write_fd_, data.data() + sent, data.size() - sent);
     if (n > 0) {
@@ -365,7 +391,10 @@ void RobotLink::write_line(std::string_view line, Clock::time_point deadline) {
     }
     if (n < 0 && errno == EINTR) continue;
     if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
-      if (!wait_for(write_fd_, POLLOUT, deadline)) {
+      // Half a line would garble the next one: once a byte went, only the deadline ends this.
+      const Wait w = wait_for(write_fd_, POLLOUT, deadline, sent == 0 ? interrupter_ : nullptr);
+      if (w == Wait::interrupted) interrupted();
+      if (w == Wait::timeout) {
         throw RobotFault("the robot did not read what Fido sent (" + protocol::quote(line) + ")");
       }
       continue;
@@ -397,7 +426,9 @@ std::string RobotLink::read_line(Clock::time_point deadline) {
     if (n == 0) throw RobotFault(why_closed());
     if (errno == EINTR) continue;
     if (errno == EAGAIN || errno == EWOULDBLOCK) {
-      if (!wait_for(read_fd_, POLLIN, deadline)) throw RobotTimeout("timeout");
+      const Wait w = wait_for(read_fd_, POLLIN, deadline, interrupter_);
+      if (w == Wait::interrupted) interrupted();
+      if (w == Wait::timeout) throw RobotTimeout("timeout");
       continue;
     }
     if (errno == EIO || errno == ECONNRESET) throw RobotFault(why_closed());
@@ -418,13 +449,44 @@ bool RobotLink::has_unread() {
 
 std::unique_ptr<RobotLink> open_robot_link(const RobotAddress& address,
                                            std::chrono::milliseconds timeout,
-                                           const std::function<void(std::string_view)>& log) {
+                                           const std::function<void(std::string_view)>& log,
+                                           const Interrupter* interrupter) {
+  if (interrupter != nullptr && interrupter->raised()) interrupted();
+  std::unique_ptr<RobotLink> link;
   switch (address.kind) {
-    case RobotAddress::Kind::exec: return spawn(address, log);
-    case RobotAddress::Kind::serial: return open_serial(address);
-    case RobotAddress::Kind::tcp: return connect_tcp(address, timeout);
+    case RobotAddress::Kind::exec: link = spawn(address, log); break;
+    case RobotAddress::Kind::serial: link = open_serial(address); break;
+    case RobotAddress::Kind::tcp: link = connect_tcp(address, timeout, interrupter); break;
   }
-  throw std::logic_error("open_robot_link: unknown transport");
+  if (!link) throw std::logic_error("open_robot_link: unknown transport");
+  link->watch(interrupter);
+  return link;
+}
+
+Interrupter::Interrupter() {
+  if (pipe2(fd_, O_CLOEXEC | O_NONBLOCK) != 0) {
+    throw RobotFault(std::string("pipe: ") + errno_text(errno));
+  }
+}
+
+Interrupter::~Interrupter() {
+  for (int f : fd_) {
+    if (f >= 0) ::close(f);
+  }
+}
+
+void Interrupter::raise() noexcept {
+  raised_.store(true, std::memory_order_release);
+  const char byte = 1;
+  // A full pipe is already readable: a failed write loses nothing.
+  [[maybe_unused]] const ssize_t n = ::write(fd_[1], &byte, 1);
+}
+
+void Interrupter::clear() noexcept {
+  raised_.store(false, std::memory_order_release);
+  char sink[64];
+  while (::read(fd_[0], sink, sizeof sink) > 0) {
+  }
 }
 
 }  // namespace fido::serve

@@ -4,6 +4,7 @@
 // error) throws fido::serve::RobotFault with a message a person can act on.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <functional>
 #include <memory>
@@ -20,6 +21,29 @@ class RobotTimeout : public RobotFault {
   using RobotFault::RobotFault;
 };
 
+// A flag another thread raises to make every wait of a RobotLink that watches it (a read, a
+// write, a TCP connect, an exec: program's reaping) return at once. It is a pipe whose read end
+// polls readable while raised, so that poll() wakes for it beside the robot's descriptor.
+class Interrupter {
+ public:
+  // Throws RobotFault when no pipe can be made.
+  Interrupter();
+  ~Interrupter();
+  Interrupter(const Interrupter&) = delete;
+  Interrupter& operator=(const Interrupter&) = delete;
+
+  // Any thread; async-signal-safe apart from the atomic. Idempotent.
+  void raise() noexcept;
+  // The thread that waits: lowers the flag (drains the pipe).
+  void clear() noexcept;
+  bool raised() const noexcept { return raised_.load(std::memory_order_acquire); }
+  int fd() const noexcept { return fd_[0]; }
+
+ private:
+  int fd_[2] = {-1, -1};
+  std::atomic<bool> raised_{false};
+};
+
 class RobotLink {
  public:
   using Clock = std::chrono::steady_clock;
@@ -28,11 +52,16 @@ class RobotLink {
   RobotLink(const RobotLink&) = delete;
   RobotLink& operator=(const RobotLink&) = delete;
 
-  // Writes `line` and a newline by `deadline`.
+  // Writes `line` and a newline by `deadline`. Throws RobotInterrupted when the interrupter is
+  // raised before the first byte went (after that, the line is finished, so that the robot never
+  // reads half a line).
   void write_line(std::string_view line, Clock::time_point deadline);
   // The next line, without its newline (and a '\r' before it), read by `deadline`. Lines longer
-  // than protocol::kMaxLineBytes are a fault.
+  // than protocol::kMaxLineBytes are a fault. Throws RobotInterrupted when the interrupter is
+  // raised while it waits; bytes already read are kept for the next call.
   std::string read_line(Clock::time_point deadline);
+  // Watched by every wait from now on; nullptr (the default) for none. Not owned.
+  void watch(const Interrupter* interrupter) noexcept { interrupter_ = interrupter; }
   // Whether bytes the robot sent are waiting unread: a line Fido did not ask for.
   bool has_unread();
   // Ends the link: an exec: program is told to stop and reaped (stdin closed, then SIGTERM, then
@@ -49,6 +78,7 @@ class RobotLink {
 
   int read_fd_ = -1;
   int write_fd_ = -1;
+  const Interrupter* interrupter_ = nullptr;
 
  private:
   std::string buffer_;  // bytes read past the last line
@@ -58,10 +88,12 @@ class RobotLink {
 bool supported_baud(int baud);
 
 // Opens the link `address` names: starts the program, opens and configures the serial port or
-// connects the socket, within `timeout`. Throws RobotFault naming the address when it cannot.
-// `log` receives each line an exec: program writes to its stderr.
+// connects the socket, within `timeout`. Throws RobotFault naming the address when it cannot,
+// RobotInterrupted when `interrupter` (may be null) is raised first. `log` receives each line an
+// exec: program writes to its stderr. The link watches `interrupter`.
 std::unique_ptr<RobotLink> open_robot_link(const RobotAddress& address,
                                            std::chrono::milliseconds timeout,
-                                           const std::function<void(std::string_view)>& log);
+                                           const std::function<void(std::string_view)>& log,
+                                           const Interrupter* interrupter = nullptr);
 
 }  // namespace fido::serve

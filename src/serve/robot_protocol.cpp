@@ -1,5 +1,6 @@
 #include "fido/serve/robot_protocol.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
@@ -125,7 +126,11 @@ Hello parse_hello(std::string_view line) {
   return hello;
 }
 
-Sense parse_sense(std::string_view line, const Hello& hello) {
+Sense parse_sense(std::string_view line, const Hello& hello, double tolerance) {
+  if (!(tolerance >= 0.0 && tolerance <= 1.0)) {
+    throw std::invalid_argument("the sensor tolerance must be in [0, 1], got " +
+                                std::to_string(tolerance));
+  }
   const json doc = parse_object(line, "the sense line");
   const auto values = doc.find("sense");
   if (values == doc.end() || !values->is_array()) fail("expected a \"sense\" array", line);
@@ -142,12 +147,15 @@ Sense parse_sense(std::string_view line, const Hello& hello) {
     if (!v.is_number()) fail("sensor " + s.name + " is not a number", line);
     const double x = v.get<double>();
     if (!std::isfinite(x)) fail("sensor " + s.name + " is not finite", line);
-    if (x < s.min || x > s.max) {
+    const double slack = tolerance * (s.max - s.min);
+    if (x < s.min - slack || x > s.max + slack) {
       fail("sensor " + s.name + " is outside its range [" + json(s.min).dump() + ", " +
-               json(s.max).dump() + "]",
+               json(s.max).dump() + "]" +
+               (slack > 0.0 ? " by more than the tolerance " + json(slack).dump() : ""),
            line);
     }
-    sense.values.push_back(x);
+    if (x < s.min || x > s.max) ++sense.clamped;
+    sense.values.push_back(std::clamp(x, s.min, s.max));
   }
   if (const auto r = doc.find("reward"); r != doc.end()) {
     const double x = r->is_number() ? r->get<double>() : NAN;

@@ -56,6 +56,7 @@ json status_to_json(const SessionStatus& s) {
       {"sensors", channels_to_json(s.sensors, s.readings, false)},
       {"actuators", channels_to_json(s.actuators, s.outputs, true)},
       {"watchdog_ms", optional_to_json(s.watchdog_ms)},
+      {"clamped_readings", s.clamped_readings},
       {"task", optional_to_json(s.task)},
       {"state", s.state},
       {"action", s.action},
@@ -64,6 +65,11 @@ json status_to_json(const SessionStatus& s) {
       {"model", optional_to_json(s.model)},
       {"saved_rewards", optional_to_json(s.saved_rewards)},
       {"rate_hz", s.rate_hz},
+      {"pace", std::string(to_string(s.pace))},
+      {"credit_window", json::array({s.credit_window_min, s.credit_window_max})},
+      {"last_credited", optional_to_json(s.last_credited)},
+      {"credited_actions", s.credited_actions},
+      {"credited_delays", s.credited_delays},
   };
 }
 

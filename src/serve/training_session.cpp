@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <exception>
 #include <functional>
 #include <mutex>
@@ -33,6 +34,14 @@ std::optional<Mode> parse_mode(std::string_view text) {
   return std::nullopt;
 }
 
+std::string_view to_string(Pace pace) { return pace == Pace::live ? "live" : "lockstep"; }
+
+std::optional<Pace> parse_pace(std::string_view text) {
+  if (text == "lockstep") return Pace::lockstep;
+  if (text == "live") return Pace::live;
+  return std::nullopt;
+}
+
 void SessionConfig::validate() const {
   if (!(rate_hz > 0.0 && rate_hz <= 1000.0)) {
     throw std::invalid_argument("rate_hz must be in (0, 1000], got " + std::to_string(rate_hz));
@@ -42,6 +51,12 @@ void SessionConfig::validate() const {
                                 std::to_string(actions_per_reward));
   }
   if (model && model->empty()) throw std::invalid_argument("model must not be an empty path");
+  if (pace != Pace::lockstep && pace != Pace::live) throw std::invalid_argument("pace is unknown");
+  credit.validate();
+  if (pace == Pace::live && autoreward) {
+    throw std::invalid_argument("autoreward is for the lockstep pace (the taskmaster rewards each "
+                                "action at once), not live");
+  }
 }
 
 namespace {
@@ -55,7 +70,16 @@ constexpr std::chrono::milliseconds kMaxReconnectBackoff{8000};
 
 struct TrainingSession::State {
   State(std::unique_ptr<Robot> r, SessionConfig c)
-      : config(std::move(c)), robot(std::move(r)), learner(open_learner()) {}
+      : config(std::move(c)),
+        robot(std::move(r)),
+        learner(open_learner()),
+        credit(config.credit),
+        epoch(std::chrono::steady_clock::now()) {}
+
+  // Seconds since the session started: DelayedCredit's clock.
+  double now_s() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch).count();
+  }
 
   std::unique_ptr<Learner> open_learner() {
     const RobotSpec& spec = robot->spec();
@@ -107,6 +131,10 @@ struct TrainingSession::State {
           return;
         }
         case Mode::train: {
+          if (config.pace == Pace::live) {
+            live_step();
+            return;
+          }
           if (actions_since_reward >= config.actions_per_reward) {
             if (!config.autoreward) {
               hold();
@@ -129,14 +157,62 @@ struct TrainingSession::State {
           return;
         }
       }
+    } catch (const RobotInterrupted&) {
+      // A STOP is queued: the action was not taken, or its answer comes late (the robot's
+      // business); the STOP runs next.
     } catch (const std::exception& e) {
       fail(e.what());
+    }
+  }
+
+  // Live pace, train mode: act without waiting, and record the step for rewards to come.
+  void live_step() {
+    const double t = now_s();
+    state = robot->sense();
+    action = learner->choose_action(state);
+    robot->act(action);
+    outputs = action;
+    ++actions;
+    world_changed = true;
+    const std::vector<double> next = robot->sense();
+    credit.record(t, state, action, next);
+    recorded_actions.emplace_back(t, actions);
+    while (recorded_actions.size() > config.credit.capacity) recorded_actions.pop_front();
+    rewarded_state = state;  // marks that there is an action to reward
+    rewarded_action = action;
+    if (const auto r = robot->take_reward()) apply_live_reward(*r);
+  }
+
+  // Live pace: the reward goes to the steps in the credit window before now.
+  void apply_live_reward(double r) {
+    const double t = now_s();
+    const std::size_t reached = credit.reward(
+        t, r,
+        [this](std::span<const double> s, std::span<const double> a, double reward,
+               std::span<const double> next) { learn(*learner, s, a, reward, next); });
+    last_credited = reached;
+    credited_actions.clear();
+    credited_delays.clear();
+    for (double at : credit.last_credited_times()) {
+      credited_delays.push_back(t - at);
+      const auto it = std::find_if(recorded_actions.begin(), recorded_actions.end(),
+                                   [at](const auto& p) { return p.first == at; });
+      credited_actions.push_back(it == recorded_actions.end() ? 0 : it->second);
+    }
+    if (reached == 0) return;
+    last_reward = r;
+    const std::uint64_t rewards = learner->stats().rewards;
+    if (config.autosave_every != 0 && rewards >= autosaved_at + config.autosave_every) {
+      autosaved_at = rewards;
+      save_async();
     }
   }
 
   void forget_rewarded_action() {
     rewarded_state.clear();
     rewarded_action.clear();
+    credit.clear();
+    recorded_actions.clear();
   }
 
   // Train mode, waiting for a reward: the robot outputs its stop action, once.
@@ -168,6 +244,8 @@ struct TrainingSession::State {
   void try_reconnect() {
     try {
       robot->reconnect();
+    } catch (const RobotInterrupted&) {
+      return;  // a STOP is queued, and ends the reconnecting
     } catch (const std::exception& e) {
       const auto wait = reconnect_backoff;
       reconnect_backoff = std::min(2 * reconnect_backoff, kMaxReconnectBackoff);
@@ -218,6 +296,10 @@ struct TrainingSession::State {
     }
     if (rewarded_state.empty()) throw CommandRefused("no action to reward yet");
     try {
+      if (config.pace == Pace::live) {
+        apply_live_reward(r);
+        return;
+      }
       apply_reward(r);
     } catch (const std::exception& e) {
       fail(e.what());
@@ -227,6 +309,8 @@ struct TrainingSession::State {
   }
 
   void do_set_mode(Mode m) {
+    // The STOP's interrupt (TrainingSession::set_mode) has done its work: the robot may block again.
+    if (m == Mode::paused) robot->clear_interrupt();
     resume_mode.reset();
     if (faulted && m != Mode::paused) {
       // The robot must come back first: the loop reconnects it at once (opening a link may take
@@ -315,7 +399,7 @@ struct TrainingSession::State {
     s.temperature = stats.temperature;
     s.actions = actions;
     s.actions_per_reward = config.actions_per_reward;
-    s.waiting_for_reward = mode == Mode::train && !config.autoreward &&
+    s.waiting_for_reward = mode == Mode::train && !config.autoreward && config.pace == Pace::lockstep &&
                            actions_since_reward >= config.actions_per_reward;
     s.autoreward = config.autoreward;
     s.last_reward = last_reward;
@@ -331,6 +415,7 @@ struct TrainingSession::State {
     if (s.readings.empty()) s.readings = state;
     s.outputs = outputs;
     s.watchdog_ms = spec.watchdog_ms;
+    s.clamped_readings = robot->clamped_readings();
     s.fault = fault;
     if (config.model) s.model = config.model->string();
     if (saver) {
@@ -346,6 +431,12 @@ struct TrainingSession::State {
     s.saved_rewards = saved_rewards;
     s.save_error = save_error;
     s.rate_hz = config.rate_hz;
+    s.pace = config.pace;
+    s.credit_window_min = config.credit.window_min;
+    s.credit_window_max = config.credit.window_max;
+    s.last_credited = last_credited;
+    s.credited_actions = credited_actions;
+    s.credited_delays = credited_delays;
 
     std::shared_ptr<const std::string> world;
     if (world_changed || !publisher.has_world()) {
@@ -407,6 +498,15 @@ struct TrainingSession::State {
   // The last train action and its state: what a reward applies to. Empty before the first train
   // action, and again after a mode change, a load or a reset.
   std::vector<double> rewarded_state, rewarded_action;
+  // Live pace: the steps a reward may reach, and (action time, action number) of each, for the
+  // timeline.
+  DelayedCredit credit;
+  std::deque<std::pair<double, std::uint64_t>> recorded_actions;
+  std::optional<std::size_t> last_credited;
+  std::vector<std::uint64_t> credited_actions;
+  std::vector<double> credited_delays;
+  std::uint64_t autosaved_at = 0;  // live: learner rewards at the last autosave
+  std::chrono::steady_clock::time_point epoch;
 
   CommandQueue queue;
   StatusPublisher publisher;
@@ -424,6 +524,7 @@ TrainingSession::TrainingSession(std::unique_ptr<Robot> robot, SessionConfig con
     s.saver = std::make_unique<ModelSaver>(*s.config.model);
     if (std::filesystem::exists(*s.config.model)) s.saved_rewards = s.learner->stats().rewards;
   }
+  s.autosaved_at = s.learner->stats().rewards;
   s.mode = s.config.initial_mode;
   if (s.mode == Mode::paused) s.stop_robot();
   s.publish();
@@ -437,6 +538,9 @@ SessionStatus TrainingSession::reward(double reward) {
 }
 
 SessionStatus TrainingSession::set_mode(Mode mode) {
+  // The robot's thread may be blocked in an exchange, a hello or a connect: make it give up, so
+  // that the STOP runs next (do_set_mode clears the interrupt).
+  if (mode == Mode::paused) state_->robot->interrupt();
   return state_->call([this, mode] { state_->do_set_mode(mode); });
 }
 
@@ -489,7 +593,9 @@ void TrainingSession::shutdown() {
   std::lock_guard once(s.shutdown_mutex);
   if (s.publisher.is_shut_down()) return;
   s.queue.close();
+  s.robot->interrupt();  // the learner thread must not wait for a robot's answer or hello
   s.thread.join();
+  s.robot->clear_interrupt();
   // Commands that raced with the stop were still run by the loop before it returned.
   s.robot->stop();
   if (s.saver) {

@@ -2,7 +2,7 @@
 """A robot for Fido's tests that breaks the robot protocol (docs/robot-protocol.md) on purpose.
 
     bad_robot.py --mode MODE [--after N] [--delay-ms MS] [--log FILE]
-                 [--tcp-listen PORT | --pty] [--idle-exit SECONDS]
+                 [--tcp-listen PORT [--hang-connects] | --pty] [--idle-exit SECONDS]
 
 The `good` robot: sensors `a` in [-1, 1] and `b` in [0, 1], actuators `u` and `v` in [-1, 1]
 (stop 0); each act moves a by 0.1 u and b by 0.05 v. The other modes behave like `good` until
@@ -20,7 +20,9 @@ one, misbehave:
 Modes that misbehave at once: bad-hello (a hello with "fido": 2), no-hello (a sense line before
 the hello); reward is `good` with "reward": 0.5 in every answer to an act.
 Transports: stdin/stdout (default; exits at EOF); --tcp-listen PORT listens on 127.0.0.1 (0 = a
-free port), prints "PORT <n>" first and serves one connection at a time; --pty opens a pty pair,
+free port), prints "PORT <n>" first and serves one connection at a time (with --hang-connects,
+only the first: then it fills its listen queue and never accepts again, so that a new connect
+hangs, its SYN unanswered, until --idle-exit); --pty opens a pty pair,
 prints "PTY <path>" first and speaks on the master each time the slave is opened. Both serve new
 connections until --idle-exit seconds (default 20) pass without one.
 --log FILE appends a JSON line per event: {"event":"hello"}, {"event":"act","values":[u,v]},
@@ -147,6 +149,14 @@ def serve_tcp(a):
             except Closed:
                 pass
         log(a, event="close")
+        if a.hang_connects:
+            # Linux drops a SYN while the accept queue holds more than the backlog: with a backlog
+            # of 0, one connection of our own that is never accepted makes every later one hang.
+            server.listen(0)
+            filler = socket.create_connection(server.getsockname())
+            time.sleep(a.idle_exit)
+            filler.close()
+            return
 
 
 def serve_pty(a):
@@ -177,6 +187,8 @@ def main():
     p.add_argument("--delay-ms", type=int, default=2000, help="slow: the delay of each answer")
     p.add_argument("--log", metavar="FILE", help="append one JSON line per event to FILE")
     p.add_argument("--tcp-listen", type=int, metavar="PORT", help="serve on 127.0.0.1:PORT")
+    p.add_argument("--hang-connects", action="store_true",
+                   help="--tcp-listen: after the first connection, let every connect hang")
     p.add_argument("--pty", action="store_true", help="serve on a pty; print its path")
     p.add_argument("--idle-exit", type=float, default=20, metavar="SECONDS",
                    help="--tcp-listen/--pty: exit after this long without a connection")

@@ -5,6 +5,10 @@ target_link_libraries(serve_robot_protocol_test PRIVATE fido::serve)
 fido_test(serve_protocol_robot_test protocol_robot_test.cpp)
 target_link_libraries(serve_protocol_robot_test PRIVATE fido::serve)
 target_compile_definitions(serve_protocol_robot_test PRIVATE FIDO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# STOP never waits (issue 20): the session against tests/robots/bad_robot.py in every state.
+fido_test(serve_stop_latency_test stop_latency_test.cpp)
+target_link_libraries(serve_stop_latency_test PRIVATE fido::serve)
+target_compile_definitions(serve_stop_latency_test PRIVATE FIDO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 fido_test(serve_training_session_test training_session_test.cpp)
 target_link_libraries(serve_training_session_test PRIVATE fido::serve)
 

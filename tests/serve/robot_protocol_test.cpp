@@ -106,6 +106,44 @@ TEST(RobotProtocol, ASenseLineCarriesOneValuePerSensorAndMaybeAReward) {
   EXPECT_EQ(parse_sense(R"({"sense":[1,0],"reward":-1})", hello).reward, -1.0);
 }
 
+TEST(RobotProtocol, AReadingWithinTheToleranceIsClampedAndCounted) {
+  const Hello hello = parse_hello(kHello);
+  // 2 % of line's range [-1, 1] is 0.04; of light's [0, 1023], 20.46.
+  const Sense s = parse_sense(R"({"sense":[1.03,-20]})", hello, 0.02);
+  EXPECT_EQ(s.values, (std::vector<double>{1.0, 0.0}));
+  EXPECT_EQ(s.clamped, 2u);
+  const Sense inside = parse_sense(R"({"sense":[1,1023]})", hello, 0.02);
+  EXPECT_EQ(inside.clamped, 0u);
+}
+
+TEST(RobotProtocol, AReadingBeyondTheToleranceIsAFault) {
+  const Hello hello = parse_hello(kHello);
+  try {
+    parse_sense(R"({"sense":[1.05,0]})", hello, 0.02);
+    FAIL() << "1.05 is 0.05 outside [-1, 1], more than 0.04";
+  } catch (const ProtocolError& e) {
+    EXPECT_TRUE(contains(e.what(), "sensor line is outside its range [-1.0, 1.0] by more than"));
+  }
+  EXPECT_THROW(parse_sense(R"({"sense":[0,-21]})", hello, 0.02), ProtocolError);
+}
+
+TEST(RobotProtocol, ZeroToleranceRefusesAnyReadingOutsideItsRange) {
+  const Hello hello = parse_hello(kHello);
+  EXPECT_THROW(parse_sense(R"({"sense":[1.000001,0]})", hello, 0.0), ProtocolError);
+  EXPECT_THROW(parse_sense(R"({"sense":[1.000001,0]})", hello), ProtocolError);  // the default
+  EXPECT_EQ(parse_sense(R"({"sense":[1,0]})", hello, 0.0).clamped, 0u);
+}
+
+TEST(RobotProtocol, ABadToleranceIsRefused) {
+  const Hello hello = parse_hello(kHello);
+  for (double bad : {-0.01, 1.5, std::numeric_limits<double>::quiet_NaN()}) {
+    EXPECT_THROW(parse_sense(R"({"sense":[0,0]})", hello, bad), std::invalid_argument) << bad;
+  }
+  ProtocolRobotOptions options;
+  options.sensor_tolerance = 2.0;
+  EXPECT_THROW(ProtocolRobot(RobotAddress::parse("exec:true"), options), std::invalid_argument);
+}
+
 TEST(RobotProtocol, BadSenseLinesAreRefusedSayingWhy) {
   EXPECT_TRUE(contains(sense_error("garbage!"), "not JSON"));
   EXPECT_TRUE(contains(sense_error(R"({"sense":[0.1,2,3]})"), "expected 2 sense values, got 3"));

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -45,12 +46,16 @@ struct ProtocolRobotOptions {
   // How long the hello and first sense may take after the link opens: a program starting, an
   // Arduino resetting as its port opens.
   std::chrono::milliseconds hello_timeout{10000};
+  // A reading at most this share of its sensor's range outside the range is clamped into it and
+  // counted (clamped_readings()); farther out it is a fault. In [0, 1] (--sensor-tolerance).
+  double sensor_tolerance = 0.02;
   // Receives each line an exec: program writes to its stderr (already prefixed "robot: "). The
   // default writes it to this process's stderr.
   std::function<void(std::string_view)> log;
 };
 
 class RobotLink;
+class Interrupter;
 
 class ProtocolRobot final : public Robot {
  public:
@@ -70,23 +75,35 @@ class ProtocolRobot final : public Robot {
   void stop() noexcept override;
   std::optional<double> take_reward() override;
   std::vector<double> readings() const override { return raw_; }
+  std::uint64_t clamped_readings() const override { return clamped_; }
   // Opens the link again and reads a new hello, which must describe the same robot (the same
   // sensors and actuator box; names may change). Throws RobotFault when it cannot.
   void reconnect() override;
+  // Any thread. An act waiting for its answer gives up (the link stays open: the late answer is
+  // read and dropped by the next act); a reconnect waiting for its connect or hello gives up and
+  // closes that link (an exec: program is killed rather than waited for). Either throws
+  // RobotInterrupted, as does every act or reconnect until clear_interrupt().
+  void interrupt() noexcept override;
+  void clear_interrupt() noexcept override;
 
  private:
   void connect();
+  // Reads and drops the answer to an act that interrupt() cut short.
+  void drop_late_answer();
   // normalised_ from raw_, each sensor's range mapped to [-1, 1].
   void normalise_readings();
   [[noreturn]] void fault(const std::string& what);
 
   RobotAddress address_;
   ProtocolRobotOptions options_;
+  std::unique_ptr<Interrupter> interrupter_;
   std::unique_ptr<RobotLink> link_;
+  bool answer_pending_ = false;  // an act's answer is still to come
   protocol::Hello hello_;
   RobotSpec spec_;
   std::vector<double> raw_, normalised_;
   std::optional<double> reward_;
+  std::uint64_t clamped_ = 0;
 };
 
 }  // namespace fido::serve

@@ -1,13 +1,15 @@
 // The robot a training session drives: a sensor vector in, an actuator vector out, and a safe stop.
 // Real drivers implement this interface; SimRobot (sim_robot.h) is the built-in simulator.
 //
-// A session calls a Robot from one thread only. Any method but stop() may throw; the session then
+// A session calls a Robot from one thread only, but for interrupt(), which a STOP calls from its
+// own thread. Any method but stop() may throw; for anything but RobotInterrupted the session then
 // stops the robot, pauses, saves the model and reports the exception's message as the fault. A
 // robot that can recover (a link to reopen) does so in reconnect(), which the session calls when
 // the person resumes training.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -23,6 +25,13 @@ namespace fido::serve {
 // A robot failed: it broke the protocol, did not answer in time, or its link closed. The message
 // says why, quoting what the robot sent.
 class RobotFault : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A blocking call gave up because Robot::interrupt() was called (a STOP): not a fault; the robot
+// stays usable.
+class RobotInterrupted : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
@@ -70,6 +79,16 @@ class Robot {
   // The raw sensor readings behind the last sense(), in spec().sensors' ranges, when sense()
   // transforms them (normalises); empty when sense() returns them as they are (the default).
   virtual std::vector<double> readings() const { return {}; }
+  // Sensor readings so far that lay a hair outside their declared range and were clamped into it
+  // (ProtocolRobotOptions::sensor_tolerance); 0 by default.
+  virtual std::uint64_t clamped_readings() const { return 0; }
+  // Any thread (the one exception to the rule above): makes a blocking call in progress (waiting
+  // for an answer, a hello, a connect) or the next one give up at once with RobotInterrupted,
+  // until clear_interrupt(). For a STOP that must not wait behind the robot. Does nothing by
+  // default (a robot that never blocks).
+  virtual void interrupt() noexcept {}
+  // The session's thread, when the STOP has taken effect.
+  virtual void clear_interrupt() noexcept {}
   // Restarts the robot's task or world, for a session reset. Does nothing by default.
   virtual void restart() {}
   // After a fault, makes the robot usable again (reopens its link). Throws when it cannot; does

@@ -48,18 +48,21 @@ struct Hello {
 };
 
 struct Sense {
-  std::vector<double> values;   // as the robot sent them, in the sensors' declared ranges
+  std::vector<double> values;   // as the robot sent them, clamped into the sensors' ranges
   std::optional<double> reward;  // in [-1, 1]
+  std::size_t clamped = 0;       // values that lay outside their range, within the tolerance
 };
 
 // The robot's first line. Throws ProtocolError for anything docs/robot-protocol.md does not allow
 // (not a JSON object, another version, a missing or wrong field, an empty or over-long name, too
 // many sensors or actuators, a non-finite or empty range).
 Hello parse_hello(std::string_view line);
-// A sense line for the robot `hello` describes. Throws ProtocolError for a line without "sense",
-// the wrong number of values, a value that is not a finite number or lies outside its sensor's
-// range, or a reward that is not a number in [-1, 1].
-Sense parse_sense(std::string_view line, const Hello& hello);
+// A sense line for the robot `hello` describes. A value at most `tolerance` times its sensor's
+// range (max - min) outside that range is clamped into it and counted in Sense::clamped. Throws
+// ProtocolError for a line without "sense", the wrong number of values, a value that is not a
+// finite number or lies farther outside its range, or a reward that is not a number in [-1, 1];
+// std::invalid_argument for a tolerance outside [0, 1].
+Sense parse_sense(std::string_view line, const Hello& hello, double tolerance = 0.0);
 
 // {"act":[...]}: shortest round-trip decimal numbers.
 std::string act_line(std::span<const double> action);

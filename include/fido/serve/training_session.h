@@ -4,7 +4,14 @@
 // command (a reward, a mode change, save, ...) is queued to it and answered when it has taken
 // effect, so any number of callers on any threads are serialised. Each control step is
 //   state = robot.sense() → choose_action (train) or best_action (run) → robot.act(action)
-// and in train mode the robot waits for a reward after `actions_per_reward` actions.
+// and in train mode at the lockstep pace the robot waits for a reward after `actions_per_reward`
+// actions. At the live pace it keeps acting; each step is recorded in a fido::DelayedCredit and a
+// reward is credited to the steps whose action was in force a moment before it
+// (docs/live-training.md).
+//
+// A STOP (set_mode(paused)) never waits behind the robot: before queueing it calls
+// Robot::interrupt() from the caller's thread, the one exception to the rule above, so that a
+// blocking exchange, hello or connect on the learner thread gives up at once.
 #pragma once
 
 #include <chrono>
@@ -18,6 +25,7 @@
 #include <string_view>
 #include <vector>
 
+#include "fido/delayed_credit.h"
 #include "fido/serve/robot.h"
 #include "fido/sim/geometry.h"
 
@@ -35,6 +43,13 @@ std::string_view to_string(LearnerKind kind);
 // "kernel", "fido"; nullopt for anything else.
 std::optional<LearnerKind> parse_learner_kind(std::string_view text);
 
+// lockstep: train mode waits for a reward after actions_per_reward actions (the paper's protocol);
+// live: the robot keeps acting at rate_hz and rewards are credited late (DelayedCredit).
+enum class Pace { lockstep, live };
+std::string_view to_string(Pace pace);
+// "lockstep", "live"; nullopt for anything else.
+std::optional<Pace> parse_pace(std::string_view text);
+
 struct SessionConfig {
   double rate_hz = 10.0;               // control steps per second, in (0, 1000]
   std::size_t actions_per_reward = 1;  // train mode waits for a reward after this many, [1, 1000]
@@ -46,6 +61,10 @@ struct SessionConfig {
   // A new learner's kind. A model file that exists is loaded as the kind that wrote it, whatever
   // this says; status().learner tells which kind runs.
   LearnerKind learner = LearnerKind::kernel;
+  Pace pace = Pace::lockstep;
+  // Live pace: the window of delays a reward is credited over (seconds) and how many steps are
+  // kept for it. Not with autoreward (the taskmaster rewards at once: lockstep's protocol).
+  DelayedCreditConfig credit;
 
   // Throws std::invalid_argument naming the first bad field.
   void validate() const;
@@ -75,6 +94,7 @@ struct SessionStatus {
   std::vector<RobotChannel> sensors, actuators;
   std::vector<double> readings, outputs;
   std::optional<long> watchdog_ms;
+  std::uint64_t clamped_readings = 0;  // readings clamped into their range (Robot::clamped_readings)
   // The robot failure that paused it; while the session reconnects after one, what went wrong
   // with the last try.
   std::optional<std::string> fault;
@@ -82,6 +102,14 @@ struct SessionStatus {
   std::optional<std::string> model;
   std::optional<std::uint64_t> saved_rewards;  // `rewards` at the last successful save
   double rate_hz = 0.0;
+  Pace pace = Pace::lockstep;
+  double credit_window_min = 0.0, credit_window_max = 0.0;  // seconds; the live pace's window
+  // Live pace, the last reward: how many steps it reached (nullopt before the first), their action
+  // numbers (`actions` counts from 1: the first action is 1) and how long before the reward each
+  // was taken (seconds), oldest first.
+  std::optional<std::size_t> last_credited;
+  std::vector<std::uint64_t> credited_actions;
+  std::vector<double> credited_delays;
   std::uint64_t version = 0;  // increases with every change
 };
 
@@ -108,8 +136,13 @@ class TrainingSession {
   // changed) or std::invalid_argument (a bad argument; nothing changed). They throw
   // std::runtime_error when the session has shut down or the learner thread does not answer
   // within the timeout.
-  SessionStatus reward(double reward);       // train mode, after a first action; r in [-1, 1]
-  // Saves the model when config.model is set. After a robot fault, train or run first reconnects
+  // Train mode, after a first action; r in [-1, 1]. Lockstep: for the last action. Live: for the
+  // steps in the credit window before now (status().last_credited says how many; 0: none, and
+  // nothing learned).
+  SessionStatus reward(double reward);
+  // Saves the model when config.model is set. paused (a STOP) interrupts the robot first
+  // (Robot::interrupt), so that it takes effect at once whatever the robot is doing. After a robot
+  // fault, train or run first reconnects
   // the robot (Robot::reconnect); the session stays paused with the fault shown until that
   // succeeds, and retries after 0.5 s, doubling to 8 s.
   SessionStatus set_mode(Mode mode);
