@@ -140,6 +140,7 @@
       $('mode-' + m).setAttribute('aria-pressed', String(st.mode === m));
     }
     $('waiting').hidden = !(st.mode === 'train' && st.waiting_for_reward);
+    applyLive(st, prev);
     $('waiting').textContent = st.autoreward ? 'waiting for the taskmaster' : 'waiting for reward';
 
     const canReward = st.mode === 'train';
@@ -184,6 +185,57 @@
     $('load').disabled = st.model == null;
 
     charts.sample(st, prev);
+  }
+
+  // ---------------------------------------------------------------- the live pace → DOM
+  // At --pace live the robot keeps acting; a reward is credited to the actions taken
+  // credit_window[0]..[1] s before it (docs/live-training.md). A short timeline of the recent
+  // actions marks, for a few seconds after each reward, the ones it reached.
+  const TIMELINE_ACTIONS = 24;
+  const CREDIT_MARK_MS = 3000;
+  let credited = { key: '', ids: new Set(), until: 0 };
+
+  function creditKey(st) {
+    return st.last_credited == null ? '' : st.rewards + ':' + (st.credited_actions || []).join(',');
+  }
+
+  function applyLive(st, prev) {
+    const live = st.pace === 'live';
+    const win = Array.isArray(st.credit_window) ? st.credit_window : [];
+    $('live').hidden = !live;
+    if (live) $('live').textContent = 'live · credit ' + num(win[0]) + '–' + num(win[1]) + ' s';
+    $('timeline').hidden = !live;
+    if (!live) return;
+    const key = creditKey(st);
+    if (key !== '' && key !== credited.key && (!prev || creditKey(prev) !== key)) {
+      credited = { key, ids: new Set((st.credited_actions || []).map(Number)), until: performance.now() + CREDIT_MARK_MS };
+    }
+    drawTimeline(st);
+  }
+
+  function drawTimeline(st) {
+    const cells = $('timeline-cells');
+    if (cells.children.length !== TIMELINE_ACTIONS) {
+      cells.textContent = '';
+      for (let i = 0; i < TIMELINE_ACTIONS; i++) cells.append(el('span', 'timeline-cell'));
+    }
+    const marking = performance.now() < credited.until;
+    const newest = Number(st.actions) || 0;
+    let marked = 0;
+    for (let i = 0; i < TIMELINE_ACTIONS; i++) {
+      const id = newest - (TIMELINE_ACTIONS - 1) + i;
+      const cell = cells.children[i];
+      cell.dataset.action = id > 0 ? String(id) : '';
+      const on = marking && id > 0 && credited.ids.has(id);
+      cell.classList.toggle('credited', on);
+      if (on) marked++;
+      cell.title = id > 0 ? 'action ' + id + (on ? ' · credited' : '') : '';
+    }
+    cells.dataset.marked = String(marked);
+    if (marking) {
+      clearTimeout(drawTimeline.timer);
+      drawTimeline.timer = setTimeout(() => { if (status) drawTimeline(status); }, credited.until - performance.now() + 20);
+    }
   }
 
   // ---------------------------------------------------------------- a real robot → DOM (bars)
@@ -1044,7 +1096,14 @@
     try {
       const st = await command('/api/reward', { reward: x });
       const kind = x > 0 ? 'ok-good' : x < 0 ? 'ok-bad' : 'ok-neutral';
-      showFeedback('✓ reward ' + signed(x) + ' counted (#' + st.rewards + ')', kind);
+      if (st.pace === 'live') {
+        showFeedback(st.last_credited > 0
+          ? '✓ reward ' + signed(x) + ' credited to ' + st.last_credited + ' action' + (st.last_credited === 1 ? '' : 's')
+          : 'Reward ' + signed(x) + ' reached no action: none in the last ' + num((st.credit_window || [])[1]) + ' s',
+        st.last_credited > 0 ? kind : 'error');
+      } else {
+        showFeedback('✓ reward ' + signed(x) + ' counted (#' + st.rewards + ')', kind);
+      }
     } catch (e) {
       showFeedback('Reward not counted: ' + e.message, 'error');
     }

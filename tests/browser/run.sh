@@ -13,6 +13,8 @@
 #                   (Thing One's differential drive), drive-straight, limping-line-following
 #                   and limping-line-following-fresh (Thing Two, the limping ones with motor 2
 #                   unplugged): the body drawn, what may be dragged, two rewards by hand.
+#   live.test.mjs   the live pace (--pace live): examples/robots/line_robot.py keeps moving, a
+#                   reward marks the actions it was credited to on the timeline, STOP.
 # support.mjs holds what the suites share.
 # All run, one after the other; the exit status is non-zero when any failed. Run from
 # anywhere; screenshots go to $FIDO_ARTIFACTS (default tests/browser/artifacts/). `npm test --
@@ -118,6 +120,13 @@ FIDO_URL="http://127.0.0.1:$line_port" FIDO_FAULT_URL="http://127.0.0.1:$bad_por
   run_suite "the real robot's" robot.test.mjs "$tmp/line.log" "$tmp/bad.log"
 stop_server "$line_pid"
 stop_server "$bad_pid"
+
+# 2b. The live pace: the line robot keeps moving; rewards are credited late.
+start_server "$tmp/live.log" --robot "exec:python3 $(printf %q "$line_robot") --seed 1" \
+  --robot-timeout 2000 --model "$tmp/live.fido" --pace live --rate 10 --mode paused --seed 1 || exit 1
+live_pid="$server_pid"
+FIDO_URL="http://127.0.0.1:$port" run_suite "the live pace's" live.test.mjs "$tmp/live.log"
+stop_server "$live_pid"
 
 # 3. The hardware tasks: Thing Two fetching its ball and following its line, Thing Three's arm
 #    drawing its square and playing ping-pong.

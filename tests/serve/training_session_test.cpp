@@ -717,5 +717,90 @@ TEST(TrainingSessionSim, WaitForChangeWakesOnAChange) {
   EXPECT_GT(now, seen);
 }
 
+
+// --- The live pace (issue 20) -------------------------------------------------------------------
+
+SessionConfig live(double rate_hz = 50) {
+  SessionConfig c = fast();
+  c.rate_hz = rate_hz;
+  c.pace = Pace::live;
+  c.credit.window_min = 0.05;
+  c.credit.window_max = 0.25;
+  return c;
+}
+
+TEST(TrainingSessionLive, TheRobotKeepsActingWithoutWaitingForARewardAndARewardReachesTheWindow) {
+  RobotLog log;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), live());
+  ASSERT_TRUE(eventually([&] { return session.status().actions >= 20; }));
+  EXPECT_FALSE(session.status().waiting_for_reward);
+  const SessionStatus after = session.reward(1.0);
+  // 50 Hz and a 0.2 s window: about 10 steps, each 0.05-0.25 s (the oldest up to a step more)
+  // before the reward, numbered among the actions taken.
+  ASSERT_TRUE(after.last_credited.has_value());
+  EXPECT_GE(*after.last_credited, 5u);
+  EXPECT_LE(*after.last_credited, 16u);
+  EXPECT_EQ(after.credited_actions.size(), *after.last_credited);
+  EXPECT_EQ(after.rewards, *after.last_credited);  // one learning step per transition reached
+  for (std::size_t i = 0; i < after.credited_actions.size(); ++i) {
+    EXPECT_GE(after.credited_actions[i], 1u);
+    EXPECT_LE(after.credited_actions[i], after.actions);
+    if (i > 0) {
+      EXPECT_GT(after.credited_actions[i], after.credited_actions[i - 1]);
+    }
+    EXPECT_GE(after.credited_delays[i], 0.05 - 1e-9);
+    EXPECT_LE(after.credited_delays[i], 0.25 + 0.1);
+  }
+  EXPECT_EQ(after.pace, Pace::live);
+  EXPECT_EQ(after.credit_window_min, 0.05);
+  EXPECT_EQ(after.credit_window_max, 0.25);
+}
+
+TEST(TrainingSessionLive, ARewardRightAfterTrainingStartsReachesNothingAndLearnsNothing) {
+  RobotLog log;
+  SessionConfig c = live(5);  // a step every 0.2 s
+  c.credit.window_min = 0.5;
+  c.credit.window_max = 1.0;
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), c);
+  ASSERT_TRUE(eventually([&] { return session.status().actions >= 1; }));
+  const SessionStatus after = session.reward(1.0);  // the first action is < 0.5 s old
+  EXPECT_EQ(after.last_credited, 0u);
+  EXPECT_EQ(after.rewards, 0u);
+  EXPECT_FALSE(after.last_reward.has_value());
+}
+
+TEST(TrainingSessionLive, BothLearnersTrainAndAPauseForgetsTheSteps) {
+  for (LearnerKind kind : {LearnerKind::kernel, LearnerKind::fido}) {
+    RobotLog log;
+    SessionConfig c = live();
+    c.learner = kind;
+    TrainingSession session(std::make_unique<ScriptedRobot>(log), c);
+    ASSERT_TRUE(eventually([&] { return session.status().actions >= 20; }));
+    EXPECT_GT(*session.reward(0.5).last_credited, 0u) << to_string(kind);
+    session.set_mode(Mode::paused);
+    EXPECT_THROW(session.reward(0.5), CommandRefused);  // paused
+    const std::uint64_t paused_at = session.status().actions;
+    session.set_mode(Mode::train);
+    ASSERT_TRUE(eventually([&] { return session.status().actions >= paused_at + 2; }));
+    // The steps before the pause are forgotten: a reward reaches only those after it.
+    for (std::uint64_t id : session.reward(0.5).credited_actions) {
+      EXPECT_GT(id, paused_at) << to_string(kind);
+    }
+  }
+}
+
+TEST(TrainingSessionLive, ABadWindowOrAutorewardIsRefused) {
+  SessionConfig c = live();
+  c.credit.window_min = 1.0;
+  c.credit.window_max = 0.5;
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+  c = live();
+  c.autoreward = true;
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+  EXPECT_EQ(parse_pace("live"), Pace::live);
+  EXPECT_EQ(parse_pace("lockstep"), Pace::lockstep);
+  EXPECT_FALSE(parse_pace("fast").has_value());
+}
+
 }  // namespace
 }  // namespace fido::serve
