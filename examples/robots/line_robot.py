@@ -2,6 +2,10 @@
 """A simulated line-following robot that speaks Fido's robot protocol (docs/robot-protocol.md).
 
     fido serve --robot exec:"python3 examples/robots/line_robot.py --self-reward"
+    fido serve --robot exec:"python3 examples/robots/line_robot.py" --pace live --rate 10
+
+It simulates 0.1 s per act, so at --rate 10 it moves in real time: at the live pace it keeps
+driving while the person rewards late (docs/live-training.md); in lockstep it halts at each stop.
 
 A differential-drive robot next to a straight line. Sensors: `offset`, the line's lateral distance
 from the robot's centre (+1 = LINE_SCALE units to the robot's left, -1 = as far to its right) and
