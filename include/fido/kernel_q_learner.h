@@ -123,6 +123,13 @@ class KernelQLearner final : public Learner {
   void reset() override;
   LearnerStats stats() const override;
 
+  // The model's Q at (state, action): the posterior mean and standard deviation (the action is
+  // clamped into the box). Changes nothing. Throws std::invalid_argument as learn() does.
+  struct QPrediction {
+    double mean = 0, sd = 0;
+  };
+  QPrediction predict(std::span<const double> state, std::span<const double> action) const;
+
   // The posterior standard deviation of Q at the last action chosen, as a share of its prior
   // standard deviation there: 1 knows nothing, 0 is certain. 1 before the first choice.
   double uncertainty() const;

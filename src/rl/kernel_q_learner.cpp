@@ -273,6 +273,26 @@ void KernelQLearner::learn(std::span<const double> state, std::span<const double
   m.update(reward_value);
 }
 
+KernelQLearner::QPrediction KernelQLearner::predict(std::span<const double> state,
+                                                    std::span<const double> action_value) const {
+  const Impl& m = *impl_;
+  if (action_value.size() != m.config.action_dims()) {
+    throw std::invalid_argument("KernelQLearner: action has " + std::to_string(action_value.size()) +
+                                " values, expected " + std::to_string(m.config.action_dims()));
+  }
+  for (std::size_t d = 0; d < action_value.size(); ++d) {
+    if (!std::isfinite(action_value[d])) {
+      throw std::invalid_argument("KernelQLearner: action[" + std::to_string(d) + "] is not finite");
+    }
+  }
+  std::vector<double> x(m.shape.input_dims()), s(m.config.state_dims), u(m.config.action_dims());
+  m.load_state(state, s, "state");
+  m.normalise(action_value, u);
+  std::copy(s.begin(), s.end(), x.begin());
+  std::copy(u.begin(), u.end(), x.begin() + static_cast<std::ptrdiff_t>(m.config.state_dims));
+  return {m.model.mean(x.data()), std::sqrt(std::max(0.0, m.model.variance(x.data())))};
+}
+
 void KernelQLearner::reset() { impl_->clear(); }
 
 LearnerStats KernelQLearner::stats() const {

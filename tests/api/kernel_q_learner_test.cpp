@@ -183,6 +183,26 @@ TEST(KernelQLearner, LearnTakesAnObservedExperienceAndKeepsThePendingAction) {
   (void)chosen;
 }
 
+TEST(KernelQLearner, PredictGivesTheModelsQAndChangesNothing) {
+  KernelQLearner l(small_config());
+  const auto fresh = l.predict({0.3}, {0.9});
+  EXPECT_EQ(fresh.mean, 0.0) << "the prior mean is zero";
+  EXPECT_GT(fresh.sd, 0.0);
+  for (int i = 0; i < 5; ++i) l.learn({0.3}, {0.9}, 1.0, {0.3});
+  const std::vector<std::uint8_t> before = l.to_bytes();
+  const auto learned = l.predict({0.3}, {0.9});
+  // Five rewards of 1 with discount 0.7: the fitted-Q target is above 1, the mean near it.
+  EXPECT_GT(learned.mean, 0.8);
+  EXPECT_LT(learned.sd, fresh.sd) << "five samples there make it surer";
+  EXPECT_LT(l.predict({0.3}, {0.0}).mean, learned.mean) << "far from the samples the mean is lower";
+  EXPECT_EQ(l.predict({0.3}, {5.0}).mean, l.predict({0.3}, {1.0}).mean) << "the action is clamped";
+  EXPECT_THROW(l.predict({0.3, 0.1}, {0.9}), std::invalid_argument);
+  EXPECT_THROW(l.predict({0.3}, {0.9, 0.1}), std::invalid_argument);
+  EXPECT_THROW(l.predict({std::nan("")}, {0.9}), std::invalid_argument);
+  EXPECT_THROW(l.predict({0.3}, {INFINITY}), std::invalid_argument);
+  EXPECT_EQ(l.to_bytes(), before);
+}
+
 TEST(KernelQLearner, StatsAndUncertainty) {
   KernelQLearner l(small_config());
   EXPECT_EQ(l.uncertainty(), 1.0);
