@@ -40,9 +40,16 @@ enum class CreditRule {
   relative,     // each learns r * w / max(w): the inner ones r, the window's edges less
   scaled,       // each learns r * w (TAMER's credit; the weights of a covered window sum to 1)
   most_likely,  // only the transition of largest w learns r (ties: nearest the window's centre)
+  // Model-based (an EM-style assignment of one reward to the unknown rated transition): each
+  // transition's responsibility is rho ∝ w * N(r; m, sd^2 + reward_noise^2), m and sd being what
+  // the learner's own model expects of its immediate reward (KernelQLearner: from predict(); see
+  // expected_reward). As the model learns, the credit sharpens on the transition that explains r.
+  // Without a model (ControlSystem, a LearnFunction alone) rho = w.
+  responsible,     // only the transition of largest rho learns r (ties: nearest the centre)
+  responsibility,  // each learns r * rho / max(rho)
 };
 
-// "full", "relative", "scaled", "most_likely".
+// "full", "relative", "scaled", "most_likely", "responsible", "responsibility".
 std::string_view credit_rule_name(CreditRule rule);
 // The rule named `name` (as credit_rule_name writes it). Throws std::invalid_argument otherwise.
 CreditRule parse_credit_rule(std::string_view name);
@@ -52,15 +59,33 @@ struct DelayedCreditConfig {
   double window_max = 1.0;     // seconds: the longest; window_min < window_max, both >= 0 and finite
   std::size_t capacity = 512;  // transitions kept at most; the oldest leaves first. In [1, 1e6]
   CreditRule rule = CreditRule::relative;  // chosen by measurement (docs/live-training.md)
+  // The rules responsible and responsibility: the standard deviation of the person's reward
+  // around what the model expects, added to the model's own; finite and > 0.
+  double reward_noise = 0.2;
   // Throws std::invalid_argument naming the first bad field and its value.
   void validate() const;
 };
+
+// What a learner's model expects of a transition's immediate reward.
+struct RewardExpectation {
+  double mean = 0.0, sd = 0.0;  // sd >= 0
+};
+
+// The kernel learner's expectation of the immediate reward of (state, action, next_state): it
+// learns Q(s, a) = r + discount * max_a' Q(s', a'), so m = mean Q(s, a) - discount * mean Q(s',
+// best_action(s')), and sd is Q(s, a)'s posterior sd. Throws std::invalid_argument as predict().
+RewardExpectation expected_reward(const KernelQLearner& learner, std::span<const double> state,
+                                  std::span<const double> action,
+                                  std::span<const double> next_state);
 
 class DelayedCredit {
  public:
   using LearnFunction =
       std::function<void(std::span<const double> state, std::span<const double> action,
                          double reward, std::span<const double> next_state)>;
+  using ExpectFunction = std::function<RewardExpectation(
+      std::span<const double> state, std::span<const double> action,
+      std::span<const double> next_state)>;
 
   // Throws std::invalid_argument when the config is invalid.
   explicit DelayedCredit(DelayedCreditConfig config = {});
@@ -84,13 +109,20 @@ class DelayedCredit {
   // transitions it had already reached have learned, and nothing else changed (the reward's time
   // is not taken as the last, last_credited_times() stays).
   std::size_t reward(double time, double reward, const LearnFunction& learn);
+  // The same, with a model for the rules responsible and responsibility: `expect` is asked about
+  // every transition in the window before any learns (an exception from it changes nothing). An
+  // empty `expect`: no model. The other rules ignore it.
+  std::size_t reward(double time, double reward, const LearnFunction& learn,
+                     const ExpectFunction& expect);
   std::size_t reward(double time, double reward, ControlSystem& learner);  // learner.learn(...)
+  // learner.learn(...); its model is expected_reward(learner, ...).
   std::size_t reward(double time, double reward, KernelQLearner& learner);
 
   // The action times of the transitions the last reward() reached, oldest first (for the page's
   // timeline); with rule most_likely, the one that learned. Empty before the first reward.
   const std::vector<double>& last_credited_times() const;
-  // The credit weights of the same transitions (w above, before the rule applies it).
+  // The credit weights of the same transitions (w above, before the rule applies it; for the
+  // rules responsible and responsibility, the responsibilities rho, which sum to 1).
   const std::vector<double>& last_credited_weights() const;
 
   std::size_t size() const;
@@ -117,6 +149,7 @@ class DelayedCredit {
   std::vector<double> credited_times_, credited_weights_;
   std::vector<std::size_t> scratch_slots_;
   std::vector<double> scratch_weights_, scratch_times_, scratch_credited_weights_;
+  std::vector<double> scratch_log_scores_;
 };
 
 }  // namespace fido

@@ -38,6 +38,16 @@ DelayedCredit::LearnFunction learn_function_of(Learner& learner) {
       "run_live: the live person needs a learner with learn() (fido or kernel)");
 }
 
+// The kernel learner's model of a transition's immediate reward, for the model-based credit
+// rules; ControlSystem has none (the rules then use the delay weights alone).
+DelayedCredit::ExpectFunction expect_function_of(Learner& learner) {
+  if (auto* kernel = dynamic_cast<KernelQLearner*>(&learner)) {
+    return [kernel](std::span<const double> s, std::span<const double> a,
+                    std::span<const double> n) { return expected_reward(*kernel, s, a, n); };
+  }
+  return {};
+}
+
 bool has_learn(LearnerKind kind) { return kind == LearnerKind::fido || kind == LearnerKind::kernel; }
 
 // The live loop on `task` (reset with `seed` first). Fills `out` when given (the counted phase);
@@ -46,6 +56,7 @@ std::optional<std::size_t> train_live(sim::Task& task, Learner& learner,
                                       const LivePersonConfig& person, std::size_t cap,
                                       std::uint64_t seed, LiveRunResult* out) {
   const DelayedCredit::LearnFunction learn = learn_function_of(learner);
+  const DelayedCredit::ExpectFunction expect = expect_function_of(learner);
   Rng rng(seed ^ kPersonSeedSalt);
   const auto next_interval = [&] {
     return person.interval + rng.uniform(-person.interval_jitter, person.interval_jitter);
@@ -70,7 +81,7 @@ std::optional<std::size_t> train_live(sim::Task& task, Learner& learner,
       const double rated = std::floor((reward_time - delay) * person.rate);
       if (rated >= 0.0 && rated < static_cast<double>(step_rewards.size())) {
         const double r = step_rewards[static_cast<std::size_t>(rated)];
-        const std::size_t reached = credit.reward(reward_time, r, learn);
+        const std::size_t reached = credit.reward(reward_time, r, learn, expect);
         ++given;
         if (out != nullptr) {
           out->rewards_run = given;

@@ -356,8 +356,10 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
       ->capture_default_str();
   bench_app->add_option("--credit-rule", options.credit_rule,
                         "--person live: how a transition's credit weight enters its learn(): full, "
-                        "relative, scaled or most_likely (include/fido/delayed_credit.h)")
-      ->check(CLI::IsMember({"full", "relative", "scaled", "most_likely"}))
+                        "relative, scaled, most_likely, responsible or responsibility "
+                        "(include/fido/delayed_credit.h)")
+      ->check(CLI::IsMember(
+          {"full", "relative", "scaled", "most_likely", "responsible", "responsibility"}))
       ->type_name("RULE")
       ->capture_default_str();
 
@@ -435,6 +437,12 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
                         "seconds before it")
       ->type_name("MIN,MAX")
       ->capture_default_str();
+  serve_app->add_option("--credit-rule", serve.credit_rule,
+                        "--pace live: how a reward's credit enters the learning (the default, or "
+                        "another rule of include/fido/delayed_credit.h)")
+      ->check(CLI::IsMember(
+          {"full", "relative", "scaled", "most_likely", "responsible", "responsibility"}))
+      ->type_name("RULE");
   serve_app->add_option("--seed", serve.seed, "Seed of a new model and of the simulator")
       ->capture_default_str();
   serve_app->add_flag("--no-qr", serve.quiet_qr, "Do not print the QR code");

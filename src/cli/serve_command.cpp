@@ -92,6 +92,7 @@ serve::SessionConfig session_config(const ServeOptions& o) {
   if (!pace) throw UsageError("--pace must be lockstep or live");
   c.pace = *pace;
   c.credit = credit_window(o.credit_window);
+  if (!o.credit_rule.empty()) c.credit.rule = parse_credit_rule(o.credit_rule);
   if (!o.learner.empty()) {
     const auto kind = serve::parse_learner_kind(o.learner);
     if (!kind) throw UsageError("--learner must be kernel or fido");

@@ -26,7 +26,8 @@ by the share of that window each covered (TAMER's uniform delay), through the le
                                                      # a callable(state, action, reward, next_state)
 
 Keywords: window_min (0.2), window_max (1.0), capacity (512), rule ('relative'; or 'full',
-'scaled', 'most_likely'). Bad input (time going backwards, NaN, wrong sizes, a bad window) raises
+'scaled', 'most_likely', 'responsible', 'responsibility': the last two weigh by the
+KernelQLearner's model). Bad input (time going backwards, NaN, wrong sizes, a bad window) raises
 ValueError and changes nothing.)";
 
 struct PyCredit {

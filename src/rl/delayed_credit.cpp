@@ -34,17 +34,21 @@ std::string_view credit_rule_name(CreditRule rule) {
     case CreditRule::relative: return "relative";
     case CreditRule::scaled: return "scaled";
     case CreditRule::most_likely: return "most_likely";
+    case CreditRule::responsible: return "responsible";
+    case CreditRule::responsibility: return "responsibility";
   }
   throw std::invalid_argument("credit_rule_name: unknown CreditRule value");
 }
 
 CreditRule parse_credit_rule(std::string_view name) {
   for (CreditRule rule : {CreditRule::full, CreditRule::relative, CreditRule::scaled,
-                          CreditRule::most_likely}) {
+                          CreditRule::most_likely, CreditRule::responsible,
+                          CreditRule::responsibility}) {
     if (credit_rule_name(rule) == name) return rule;
   }
-  throw std::invalid_argument("unknown credit rule '" + std::string(name) +
-                              "'; valid: full, relative, scaled, most_likely");
+  throw std::invalid_argument(
+      "unknown credit rule '" + std::string(name) +
+      "'; valid: full, relative, scaled, most_likely, responsible, responsibility");
 }
 
 void DelayedCreditConfig::validate() const {
@@ -60,7 +64,20 @@ void DelayedCreditConfig::validate() const {
     throw std::invalid_argument("DelayedCreditConfig: capacity must be in [1, 1000000], got " +
                                 std::to_string(capacity));
   }
+  if (!std::isfinite(reward_noise) || reward_noise <= 0.0) {
+    throw std::invalid_argument("DelayedCreditConfig: reward_noise must be finite and > 0, got " +
+                                number(reward_noise));
+  }
   (void)credit_rule_name(rule);  // throws for a value outside the enum
+}
+
+RewardExpectation expected_reward(const KernelQLearner& learner, std::span<const double> state,
+                                  std::span<const double> action,
+                                  std::span<const double> next_state) {
+  const KernelQLearner::QPrediction q = learner.predict(state, action);
+  const std::vector<double> best = learner.best_action(next_state);
+  const double next_value = learner.predict(next_state, best).mean;
+  return {q.mean - learner.config().discount * next_value, q.sd};
 }
 
 DelayedCredit::DelayedCredit(DelayedCreditConfig config) : config_(std::move(config)) {
@@ -164,30 +181,65 @@ void DelayedCredit::weigh(double time) {
 }
 
 std::size_t DelayedCredit::reward(double time, double reward, const LearnFunction& learn) {
+  return this->reward(time, reward, learn, ExpectFunction());
+}
+
+std::size_t DelayedCredit::reward(double time, double reward, const LearnFunction& learn,
+                                  const ExpectFunction& expect) {
   check_reward(time, reward);
   if (!learn) throw std::invalid_argument("DelayedCredit::reward: learn is empty");
   weigh(time);
 
   const std::size_t n = scratch_slots_.size();
-  const auto learn_slot = [&](std::size_t slot, double value) {
-    const double* base = storage_.data() + slot * stride();
-    learn(std::span<const double>(base, state_dims_),
-          std::span<const double>(base + state_dims_, action_dims_), value,
-          std::span<const double>(base + state_dims_ + action_dims_, state_dims_));
+  const auto part = [&](std::size_t slot, std::size_t offset, std::size_t size) {
+    return std::span<const double>(storage_.data() + slot * stride() + offset, size);
   };
+  const auto learn_slot = [&](std::size_t slot, double value) {
+    learn(part(slot, 0, state_dims_), part(slot, state_dims_, action_dims_), value,
+          part(slot, state_dims_ + action_dims_, state_dims_));
+  };
+  const bool model_rule =
+      config_.rule == CreditRule::responsible || config_.rule == CreditRule::responsibility;
+  // The weights the rule uses: w, or for the model rules the responsibilities rho.
+  std::vector<double>& score = scratch_weights_;
+  if (n > 0 && model_rule) {
+    // rho_j ∝ w_j * N(r; m_j, sd_j^2 + noise^2), in logs against underflow; every expectation is
+    // asked for before anything learns, so that one that throws changes nothing.
+    std::vector<double>& log_score = scratch_log_scores_;
+    log_score.assign(n, 0.0);
+    const double noise2 = config_.reward_noise * config_.reward_noise;
+    for (std::size_t i = 0; i < n; ++i) {
+      log_score[i] = std::log(score[i]);
+      if (!expect) continue;
+      const std::size_t slot = scratch_slots_[i];
+      const RewardExpectation e =
+          expect(part(slot, 0, state_dims_), part(slot, state_dims_, action_dims_),
+                 part(slot, state_dims_ + action_dims_, state_dims_));
+      if (!std::isfinite(e.mean) || !std::isfinite(e.sd) || e.sd < 0.0) {
+        throw std::invalid_argument("DelayedCredit::reward: the model's expectation is not finite");
+      }
+      const double variance = e.sd * e.sd + noise2;
+      const double z = reward - e.mean;
+      log_score[i] += -0.5 * std::log(variance) - 0.5 * z * z / variance;
+    }
+    const double top = *std::max_element(log_score.begin(), log_score.end());
+    double sum = 0.0;
+    for (std::size_t i = 0; i < n; ++i) sum += (score[i] = std::exp(log_score[i] - top));
+    for (std::size_t i = 0; i < n; ++i) score[i] /= sum;
+  }
   std::vector<double>& times = scratch_times_;
   std::vector<double>& weights = scratch_credited_weights_;
   times.clear();
   weights.clear();
   if (n == 0) {
     // nothing in the window
-  } else if (config_.rule == CreditRule::most_likely) {
+  } else if (config_.rule == CreditRule::most_likely || config_.rule == CreditRule::responsible) {
     const double centre = time - 0.5 * (config_.window_min + config_.window_max);
-    const double largest = *std::max_element(scratch_weights_.begin(), scratch_weights_.end());
+    const double largest = *std::max_element(score.begin(), score.end());
     std::size_t best = n;
     double best_distance = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
-      if (scratch_weights_[i] < largest * (1.0 - 1e-9)) continue;
+      if (score[i] < largest * (1.0 - 1e-9)) continue;
       const std::size_t k_slot = scratch_slots_[i];
       // Distance from the window's centre to the part of the window this action covered.
       const double start = std::max(times_[k_slot], time - config_.window_max);
@@ -201,14 +253,16 @@ std::size_t DelayedCredit::reward(double time, double reward, const LearnFunctio
     }
     learn_slot(scratch_slots_[best], reward);
     times.push_back(times_[scratch_slots_[best]]);
-    weights.push_back(scratch_weights_[best]);
+    weights.push_back(score[best]);
   } else {
-    const double largest = *std::max_element(scratch_weights_.begin(), scratch_weights_.end());
+    const double largest = *std::max_element(score.begin(), score.end());
     for (std::size_t i = 0; i < n; ++i) {
-      const double w = scratch_weights_[i];
+      const double w = score[i];
       double value = reward;
       if (config_.rule == CreditRule::scaled) value = reward * w;
-      if (config_.rule == CreditRule::relative) value = reward * (w / largest);
+      if (config_.rule == CreditRule::relative || config_.rule == CreditRule::responsibility) {
+        value = reward * (w / largest);
+      }
       learn_slot(scratch_slots_[i], value);
       times.push_back(times_[scratch_slots_[i]]);
       weights.push_back(w);
@@ -229,9 +283,12 @@ std::size_t DelayedCredit::reward(double time, double reward, ControlSystem& lea
 }
 
 std::size_t DelayedCredit::reward(double time, double reward, KernelQLearner& learner) {
-  return this->reward(time, reward,
-                      [&learner](std::span<const double> s, std::span<const double> a, double r,
-                                 std::span<const double> next) { learner.learn(s, a, r, next); });
+  return this->reward(
+      time, reward,
+      [&learner](std::span<const double> s, std::span<const double> a, double r,
+                 std::span<const double> next) { learner.learn(s, a, r, next); },
+      [&learner](std::span<const double> s, std::span<const double> a,
+                 std::span<const double> next) { return expected_reward(learner, s, a, next); });
 }
 
 const std::vector<double>& DelayedCredit::last_credited_times() const { return credited_times_; }

@@ -135,6 +135,86 @@ TEST(DelayedCredit, MostLikelyRuleTeachesOnlyTheCentralAction) {
   EXPECT_NEAR(credit.last_credited_times()[0], 1.4, 1e-12);
 }
 
+// A model that expects reward `value` of the transition from state `who` and 0 of every other,
+// with standard deviation `sd`.
+DelayedCredit::ExpectFunction expects(double who, double value, double sd) {
+  return [=](std::span<const double> s, std::span<const double>, std::span<const double>) {
+    return RewardExpectation{s[0] == who ? value : 0.0, sd};
+  };
+}
+
+TEST(DelayedCredit, ResponsibleRuleTeachesTheTransitionTheModelSaysExplainsTheReward) {
+  DelayedCredit credit(with_rule(CreditRule::responsible));
+  record_ticks(credit, 21);
+  Recorder recorder;
+  // Window [1.05, 1.85]: the model expects 1 only of state 11 (action at 1.1), far from the centre.
+  EXPECT_EQ(credit.reward(2.05, 1.0, recorder.function(), expects(11.0, 1.0, 0.05)), 1u);
+  ASSERT_EQ(recorder.calls.size(), 1u);
+  EXPECT_EQ(recorder.calls[0].state, std::vector<double>{11.0});
+  EXPECT_NEAR(credit.last_credited_times()[0], 1.1, 1e-12);
+  EXPECT_GT(credit.last_credited_weights()[0], 0.9);  // its responsibility
+  // A reward of 0 is explained by all the others alike: the centre's (1.4) learns it.
+  EXPECT_EQ(credit.reward(2.05, 0.0, recorder.function(), expects(11.0, 1.0, 0.05)), 1u);
+  EXPECT_EQ(recorder.calls.back().state, std::vector<double>{14.0});
+  // No model: the delay weights alone, as most_likely.
+  EXPECT_EQ(credit.reward(2.05, 1.0, recorder.function()), 1u);
+  EXPECT_EQ(recorder.calls.back().state, std::vector<double>{14.0});
+}
+
+TEST(DelayedCredit, ResponsibilityRuleScalesByTheResponsibilities) {
+  DelayedCredit credit(with_rule(CreditRule::responsibility));
+  record_ticks(credit, 21);
+  Recorder recorder;
+  EXPECT_EQ(credit.reward(2.05, 1.0, recorder.function(), expects(11.0, 1.0, 0.05)), 9u);
+  double sum = 0.0;
+  for (double rho : credit.last_credited_weights()) sum += rho;
+  EXPECT_NEAR(sum, 1.0, 1e-12);
+  for (const Call& call : recorder.calls) {
+    if (call.state[0] == 11.0) {
+      EXPECT_NEAR(call.reward, 1.0, 1e-12);  // the most responsible learns the whole reward
+    } else {
+      EXPECT_LT(call.reward, 0.01);  // the model says they would have earned 0
+    }
+  }
+  // A model that knows nothing (a huge sd) leaves the delay weights: as relative.
+  Recorder flat;
+  credit.reward(2.05, 1.0, flat.function(), expects(11.0, 1.0, 1e6));
+  EXPECT_NEAR(flat.calls[1].reward, 1.0, 1e-9);
+  EXPECT_NEAR(flat.calls.front().reward, 0.5, 1e-6);  // the edge covers half a step
+}
+
+TEST(DelayedCredit, AModelThatThrowsOrIsNotFiniteChangesNothing) {
+  DelayedCredit credit(with_rule(CreditRule::responsible));
+  record_ticks(credit, 21);
+  Recorder recorder;
+  const DelayedCredit::ExpectFunction throws = [](auto, auto, auto) -> RewardExpectation {
+    throw std::invalid_argument("model");
+  };
+  EXPECT_THROW(credit.reward(2.05, 1.0, recorder.function(), throws), std::invalid_argument);
+  EXPECT_THROW(credit.reward(2.05, 1.0, recorder.function(), expects(11.0, kNaN, 0.1)),
+               std::invalid_argument);
+  EXPECT_TRUE(recorder.calls.empty());
+  EXPECT_TRUE(credit.last_credited_times().empty());
+  DelayedCreditConfig bad;
+  bad.reward_noise = 0.0;
+  EXPECT_THROW(DelayedCredit{bad}, std::invalid_argument);
+}
+
+TEST(DelayedCredit, KernelLearnersExpectationIsQMinusTheDiscountedNextValue) {
+  KernelQLearnerConfig config;
+  config.state_dims = 1;
+  config.action_min = {-1.0};
+  config.action_max = {1.0};
+  KernelQLearner learner(config);
+  for (int k = 0; k < 6; ++k) learner.learn({0.5}, {0.5}, 0.8, {0.5});
+  const std::vector<double> s{0.5}, a{0.5};
+  const RewardExpectation e = expected_reward(learner, s, a, s);
+  const auto q = learner.predict(s, a);
+  const double next = learner.predict(s, learner.best_action(s)).mean;
+  EXPECT_NEAR(e.mean, q.mean - config.discount * next, 1e-12);
+  EXPECT_EQ(e.sd, q.sd);
+}
+
 TEST(DelayedCredit, NewestActionIsInForceUntilTheReward) {
   DelayedCredit credit;
   const double s = 1.0, a = 0.0;
@@ -227,7 +307,8 @@ TEST(DelayedCreditConfig, BadWindowsAndCapacitiesThrowNamingTheField) {
 
 TEST(DelayedCredit, RuleNamesRoundTrip) {
   for (CreditRule rule : {CreditRule::full, CreditRule::relative, CreditRule::scaled,
-                          CreditRule::most_likely}) {
+                          CreditRule::most_likely, CreditRule::responsible,
+                          CreditRule::responsibility}) {
     EXPECT_EQ(parse_credit_rule(credit_rule_name(rule)), rule);
   }
   EXPECT_THROW(parse_credit_rule("best"), std::invalid_argument);

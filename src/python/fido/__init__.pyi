@@ -191,7 +191,7 @@ class KernelQLearner(Learner):
 
 AnyLearner = Union[ControlSystem, DiscreteQLearner, KernelQLearner]
 
-CreditRule = Literal["full", "relative", "scaled", "most_likely"]
+CreditRule = Literal["full", "relative", "scaled", "most_likely", "responsible", "responsibility"]
 
 class DelayedCredit:
     """Credit for late rewards: a reward at time t reaches the transitions in force during
