@@ -128,7 +128,9 @@
     status = st;
     if (unauthorized) return;
 
-    $('rewards').textContent = st.rewards;
+    // Live: the person's rewards (one per click); each reached several learning steps (`rewards`).
+    $('rewards').textContent = st.pace === 'live' ? st.given_rewards : st.rewards;
+    $('rewards').title = st.pace === 'live' ? st.rewards + ' learning steps in the model' : '';
     $('actions').textContent = st.actions;
     $('last-reward').textContent = st.last_reward == null ? '—' : signed(st.last_reward);
     $('last-reward').style.color = st.last_reward == null ? '' : rewardColor(st.last_reward);

@@ -43,6 +43,7 @@ json status_to_json(const SessionStatus& s) {
   return json{
       {"mode", std::string(to_string(s.mode))},
       {"rewards", s.rewards},
+      {"given_rewards", s.given_rewards},
       {"learner", std::string(to_string(s.learner))},
       {"uncertainty", s.uncertainty},
       {"temperature", s.temperature},

@@ -186,10 +186,18 @@ struct TrainingSession::State {
   // Live pace: the reward goes to the steps in the credit window before now.
   void apply_live_reward(double r) {
     const double t = now_s();
+    DelayedCredit::ExpectFunction expect;  // the kernel learner's model, for the model rules
+    if (const auto* kernel = dynamic_cast<const KernelQLearner*>(learner.get())) {
+      expect = [kernel](std::span<const double> s, std::span<const double> a,
+                        std::span<const double> next) {
+        return expected_reward(*kernel, s, a, next);
+      };
+    }
     const std::size_t reached = credit.reward(
         t, r,
         [this](std::span<const double> s, std::span<const double> a, double reward,
-               std::span<const double> next) { learn(*learner, s, a, reward, next); });
+               std::span<const double> next) { learn(*learner, s, a, reward, next); },
+        expect);
     last_credited = reached;
     credited_actions.clear();
     credited_delays.clear();
@@ -200,6 +208,7 @@ struct TrainingSession::State {
       credited_actions.push_back(it == recorded_actions.end() ? 0 : it->second);
     }
     if (reached == 0) return;
+    ++given_rewards;
     last_reward = r;
     const std::uint64_t rewards = learner->stats().rewards;
     if (config.autosave_every != 0 && rewards >= autosaved_at + config.autosave_every) {
@@ -272,6 +281,7 @@ struct TrainingSession::State {
   // next action applies to the same one again.
   void apply_reward(double r) {
     learn(*learner, rewarded_state, rewarded_action, r, robot->sense());
+    ++given_rewards;
     actions_since_reward = 0;
     last_reward = r;
     if (config.autosave_every != 0 && learner->stats().rewards % config.autosave_every == 0) {
@@ -357,6 +367,7 @@ struct TrainingSession::State {
     actions_since_reward = 0;
     holding = false;
     last_reward.reset();
+    given_rewards = 0;
     world_changed = true;
     save_async();
   }
@@ -394,6 +405,7 @@ struct TrainingSession::State {
     s.mode = mode;
     const LearnerStats stats = learner->stats();
     s.rewards = stats.rewards;
+    s.given_rewards = given_rewards;
     s.learner = trainable_kind(*learner, "the session's learner");
     s.uncertainty = uncertainty(*learner);
     s.temperature = stats.temperature;
@@ -485,6 +497,7 @@ struct TrainingSession::State {
   bool holding = false;
   bool world_changed = true;
   std::optional<double> last_reward;
+  std::uint64_t given_rewards = 0;  // SessionStatus::given_rewards
   std::optional<std::string> fault;
   std::optional<std::string> save_error;
   std::optional<std::uint64_t> saved_rewards;

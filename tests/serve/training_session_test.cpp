@@ -105,7 +105,9 @@ TEST(TrainingSession, BadRewardsChangeNothing) {
   EXPECT_EQ(session.status().rewards, 0u);
   EXPECT_FALSE(session.status().last_reward.has_value());
   EXPECT_EQ(session.reward(1.0).rewards, 1u);
-  EXPECT_EQ(session.reward(-1.0).rewards, 2u);
+  const SessionStatus second = session.reward(-1.0);
+  EXPECT_EQ(second.rewards, 2u);
+  EXPECT_EQ(second.given_rewards, 2u);  // lockstep: one learning step per reward
 }
 
 TEST(TrainingSession, RewardsAreRefusedOutsideTrainModeAndBeforeAFirstAction) {
@@ -742,6 +744,10 @@ TEST(TrainingSessionLive, TheRobotKeepsActingWithoutWaitingForARewardAndARewardR
   EXPECT_LE(*after.last_credited, 16u);
   EXPECT_EQ(after.credited_actions.size(), *after.last_credited);
   EXPECT_EQ(after.rewards, *after.last_credited);  // one learning step per transition reached
+  EXPECT_EQ(after.given_rewards, 1u);              // but one reward from the person
+  const SessionStatus second = session.reward(-1.0);
+  EXPECT_EQ(second.given_rewards, 2u);
+  EXPECT_EQ(second.rewards, after.rewards + *second.last_credited);
   for (std::size_t i = 0; i < after.credited_actions.size(); ++i) {
     EXPECT_GE(after.credited_actions[i], 1u);
     EXPECT_LE(after.credited_actions[i], after.actions);
@@ -766,6 +772,7 @@ TEST(TrainingSessionLive, ARewardRightAfterTrainingStartsReachesNothingAndLearns
   const SessionStatus after = session.reward(1.0);  // the first action is < 0.5 s old
   EXPECT_EQ(after.last_credited, 0u);
   EXPECT_EQ(after.rewards, 0u);
+  EXPECT_EQ(after.given_rewards, 0u);  // it reached nothing: not counted
   EXPECT_FALSE(after.last_reward.has_value());
 }
 

@@ -74,6 +74,10 @@ struct SessionConfig {
 struct SessionStatus {
   Mode mode = Mode::paused;
   std::uint64_t rewards = 0;  // applied to the model so far (kept in the model file)
+  // The rewards the person (or the robot, or the taskmaster) gave in this session that reached the
+  // model: lockstep, each reward (so it grows as `rewards` does); live, each that was credited to
+  // at least one action, however many it reached (`rewards` grows by that many). 0 after a reset.
+  std::uint64_t given_rewards = 0;
   LearnerKind learner = LearnerKind::kernel;  // the kind running now
   // kernel: the posterior sd of Q at the last action as a share of the prior sd, in [0, 1];
   // fido: paper §3.2, the mean squared change of the wires at the last reward.
