@@ -1,0 +1,84 @@
+#!/usr/bin/env python3
+"""Offline replay of train_live_line_robot.py in simulated time (a diagnosis tool, not a test):
+line_robot.py at 10 Hz, a person rewarding every 1 s +- 0.3 s what it saw 0.3-0.9 s before, the
+credit through fido.DelayedCredit, then 300 greedy steps. docs/live-training.md has its figures.
+
+    python3 tests/robots/sim_live_line_robot.py BUILD/python --mode live|oracle|lockstep \
+        [--rule RULE] [--seconds 25] [--seeds 1,...,8]
+"""
+import sys, os, random, math, argparse, statistics
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, '..', '..', 'examples', 'robots'))
+sys.path.insert(0, sys.argv[1] if len(sys.argv) > 1 and not sys.argv[1].startswith('-') else 'build/python')
+import fido
+from line_robot import LineRobot
+
+def preward(readings, action):
+    offset, heading = readings
+    left, right = action
+    wanted = max(-0.6, min(0.6, 1.5 * offset))
+    steering = 1.0 - 2.0 * abs(heading - wanted)
+    forward = (left + right) / 2
+    return max(-1.0, min(1.0, 0.5 * steering + 0.5 * forward))
+
+def make(seed, kw):
+    return fido.KernelQLearner(state_dims=2, action_min=[-1, -1], action_max=[1, 1], seed=seed, **kw)
+
+def greedy(learner, seed, steps=300):
+    robot = LineRobot(seed + 1000, 40, 1000, False, None)
+    tot = on = 0
+    for _ in range(steps):
+        s = robot.sense(); a = learner.best_action(s); robot.act(a); n = robot.sense()
+        tot += preward(n, a); on += abs(n[0]) < 0.25
+    return tot / steps, on / steps
+
+def train(seed, seconds, mode, rule, kw, period=(0.7, 1.3), delay=(0.3, 0.9), window=(0.2, 1.0), lag=0.0):
+    rng = random.Random(seed)
+    robot = LineRobot(seed, 40, 1000, False, None)
+    L = make(seed, kw)
+    if mode == 'lockstep':
+        for _ in range(int(seconds)):
+            s = robot.sense(); a = L.choose_action(s); robot.act(a); n = robot.sense()
+            L.learn(s, a, preward(n, a), n)
+        return L, int(seconds)
+    credit = fido.DelayedCredit(window_min=window[0], window_max=window[1], rule=rule)
+    t, k = 0.0, 0
+    views = []  # (t, readings, action, state)
+    nxt = rng.uniform(*period); nrew = 0
+    while t < seconds:
+        s = robot.sense(); a = L.choose_action(s); robot.act(a); n = robot.sense()
+        credit.record(t, s, a, n); views.append((t, n, a, s))
+        t1 = t + 0.1
+        while nxt < t1:
+            d = rng.uniform(*delay)
+            at = nxt - d
+            v = max((v for v in views if v[0] <= at), key=lambda v: v[0], default=None)
+            if v is not None:
+                r = preward(v[1], v[2])
+                rt = max(nxt + lag, t)
+                if mode == 'oracle':
+                    L.learn(v[3], v[2], r, v[1])
+                else:
+                    credit.reward(rt, r, L)
+                nrew += 1
+            nxt += rng.uniform(*period)
+        t = t1
+    return L, nrew
+
+if __name__ == '__main__':
+    p = argparse.ArgumentParser()
+    p.add_argument('py', nargs='?')
+    p.add_argument('--mode', default='live')
+    p.add_argument('--rule', default='relative')
+    p.add_argument('--seconds', type=float, default=25)
+    p.add_argument('--seeds', default='1,2,3,4,5,6,7,8')
+    p.add_argument('--kw', default='{}')
+    a = p.parse_args()
+    kw = eval(a.kw)
+    res = []
+    for seed in [int(x) for x in a.seeds.split(',')]:
+        L, n = train(seed, a.seconds, a.mode, a.rule, kw)
+        b = greedy(make(seed, kw), seed); g = greedy(L, seed)
+        res.append((b, g))
+        print(f"seed {seed}: {n} rewards  reward {b[0]:.2f}->{g[0]:.2f}  online {b[1]:.2f}->{g[1]:.2f}", flush=True)
+    print('mean online', statistics.mean(r[1][1] for r in res), 'n>=0.6:', sum(r[1][1] >= 0.6 for r in res), 'mean reward', statistics.mean(r[1][0] for r in res))
