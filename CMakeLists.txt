@@ -67,26 +67,26 @@ add_library(fido
   $<$<BOOL:${FIDO_WITH_FILESYSTEM}>:src/persist/model_file.cpp>
   src/persist/nn_io.cpp
   src/persist/replay_io.cpp
-  src/rl/action_selection.cpp
-  src/rl/architecture_search.cpp
-  src/rl/control_system.cpp
-  src/rl/control_system_config.cpp
-  src/rl/control_system_io.cpp
-  src/rl/discrete_q_learner.cpp
-  src/rl/discrete_q_learner_io.cpp
+  src/rl/discrete/discrete_q_learner.cpp
+  src/rl/discrete/discrete_q_learner_io.cpp
   src/rl/kernel/action_search.cpp
   src/rl/kernel/combined_kernel.cpp
   src/rl/kernel/hyperparameter_search.cpp
   src/rl/kernel/incremental_cholesky.cpp
+  src/rl/kernel/kernel_memory_bound.cpp
+  src/rl/kernel/kernel_q_learner.cpp
+  src/rl/kernel/kernel_q_learner_config.cpp
+  src/rl/kernel/kernel_q_learner_io.cpp
   src/rl/kernel/transition_model.cpp
-  src/rl/kernel_memory_bound.cpp
-  src/rl/kernel_q_learner.cpp
-  src/rl/kernel_q_learner_config.cpp
-  src/rl/kernel_q_learner_io.cpp
-  src/rl/memory_bound.cpp
   src/rl/replay_memory.cpp
-  src/rl/wire_fit_q.cpp
-  src/rl/wire_fitting.cpp
+  src/rl/wire_fit/action_selection.cpp
+  src/rl/wire_fit/architecture_search.cpp
+  src/rl/wire_fit/control_system.cpp
+  src/rl/wire_fit/control_system_config.cpp
+  src/rl/wire_fit/control_system_io.cpp
+  src/rl/wire_fit/memory_bound.cpp
+  src/rl/wire_fit/wire_fit_q.cpp
+  src/rl/wire_fit/wire_fitting.cpp
   src/util/checks.cpp
 )
 add_library(fido::fido ALIAS fido)

@@ -68,6 +68,9 @@ struct KernelQLearnerConfig {
   std::vector<double> linear_weights = {0.01, 0.1};                      // c
   std::vector<double> noise_variances = {0.01, 0.03, 0.1};               // of a target
   std::vector<std::size_t> state_degrees = {2};                          // p
+  // w, >= 0: the weight of the action response that every state shares. Each sweep of the search
+  // scores every value (it is the kernel's structure, not a scale).
+  std::vector<double> shared_action_weights = {0.0, 0.1, 0.3, 1.0, 3.0};
   // The log-normal prior on ls: median and the standard deviation of ln ls. width 0: no prior.
   double state_length_prior = 0.7;
   double state_length_prior_width = 0.3;

@@ -26,8 +26,9 @@ namespace fido::persist {
 // The version this build writes; it reads every version from 1 to this one. How to change the
 // format (a new version, a default for old files, fixtures): persist/archive.h.
 // Version 1: the first release. Version 2: every payload starts with the name of the program that
-// wrote it (Provenance, learner_io.h).
-inline constexpr std::uint32_t kFormatVersion = 2;
+// wrote it (Provenance, learner_io.h). Version 3: the kernel learner's shared action weight
+// (KernelQLearnerConfig::shared_action_weights and its grid index).
+inline constexpr std::uint32_t kFormatVersion = 3;
 inline constexpr std::size_t kFrameHeaderBytes = 24;  // magic, version, kind, payload size
 inline constexpr std::size_t kFrameTrailerBytes = 4;  // CRC-32
 

@@ -102,6 +102,7 @@ ConfigFields<KernelQLearnerConfig> kernel_q_learner_fields() {
       FIDO_FIELD(linear_weights),
       FIDO_FIELD(noise_variances),
       FIDO_FIELD(state_degrees),
+      FIDO_FIELD(shared_action_weights),
       FIDO_FIELD(state_length_prior),
       FIDO_FIELD(state_length_prior_width),
       FIDO_FIELD(local_variance),

@@ -14,6 +14,27 @@ void fail_field(std::string_view owner, std::string_view field, std::string_view
                               std::string(value) + ": " + std::string(rule));
 }
 
+void check_action_box(std::string_view owner, const std::vector<double>& action_min,
+                      const std::vector<double>& action_max, std::size_t max_dims) {
+  if (action_min.empty()) fail_field(owner, "action_min", "{}", "the action box must have at least one dimension");
+  if (action_min.size() > max_dims) {
+    fail_field(owner, "action_min", std::to_string(action_min.size()) + " entries",
+               "must have at most " + std::to_string(max_dims));
+  }
+  if (action_min.size() != action_max.size()) {
+    fail_field(owner, "action_max", std::to_string(action_max.size()) + " entries",
+               "must have as many entries as action_min");
+  }
+  for (std::size_t d = 0; d < action_min.size(); ++d) {
+    const std::string i = "[" + std::to_string(d) + "]";
+    if (!std::isfinite(action_min[d])) fail_field(owner, "action_min" + i, std::to_string(action_min[d]), "must be finite");
+    if (!std::isfinite(action_max[d])) fail_field(owner, "action_max" + i, std::to_string(action_max[d]), "must be finite");
+    if (!(action_min[d] < action_max[d])) {
+      fail_field(owner, "action_max" + i, std::to_string(action_max[d]), "must be greater than action_min");
+    }
+  }
+}
+
 void copy_finite_state(std::string_view owner, std::string_view what, std::span<const double> values,
                        std::size_t dims, Vector& into) {
   if (values.size() != dims) {

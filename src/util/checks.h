@@ -7,6 +7,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "fido/scalar.h"
 
@@ -27,6 +28,12 @@ inline constexpr double kMaxScalarInput = static_cast<double>(std::numeric_limit
 // into `into` (already sized). `owner` and `what` name the caller and the argument in the message.
 void copy_finite_state(std::string_view owner, std::string_view what, std::span<const double> values,
                        std::size_t dims, Vector& into);
+
+// The action box of a continuous learner's config: min and max have the same number of entries,
+// 1 to max_dims, each finite, with min < max per dimension. The message names action_min or
+// action_max, the entry and its value, as every config field's does.
+void check_action_box(std::string_view owner, const std::vector<double>& action_min,
+                      const std::vector<double>& action_max, std::size_t max_dims);
 
 // Throws unless `reward` is finite and |reward| <= kMaxRewardMagnitude.
 void check_reward(std::string_view owner, double reward);

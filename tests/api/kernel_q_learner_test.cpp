@@ -62,7 +62,13 @@ TEST(KernelQLearner, RejectsBadConfigsNamingTheField) {
   expect_rejected([](auto& c) { c.state_degrees = {5}; }, "state_degrees");
   expect_rejected([](auto& c) { c.state_length_prior = 0; }, "state_length_prior");
   expect_rejected([](auto& c) { c.local_variance = -1; }, "local_variance");
-  expect_rejected([](auto& c) { c.local_variance = 0; c.linear_weights = {0.0}; }, "local_variance");
+  expect_rejected([](auto& c) {
+    c.local_variance = 0;
+    c.linear_weights = {0.0};
+    c.shared_action_weights = {0.0};
+  }, "local_variance");
+  expect_rejected([](auto& c) { c.shared_action_weights = {-0.1}; }, "shared_action_weights[0]");
+  expect_rejected([](auto& c) { c.shared_action_weights = {}; }, "shared_action_weights");
   expect_rejected([](auto& c) { c.pure_action_weight = 2; }, "pure_action_weight");
   expect_rejected([](auto& c) { c.action_min.assign(3, 0.0); c.action_max.assign(3, 1.0); c.search_points = 7; },
                   "search_points");

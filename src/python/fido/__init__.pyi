@@ -166,6 +166,7 @@ class KernelQLearner(Learner):
         linear_weights: Sequence[float] = [0.01, 0.1],
         noise_variances: Sequence[float] = [0.01, 0.03, 0.1],
         state_degrees: Sequence[int] = [2],
+        shared_action_weights: Sequence[float] = [0.0, 0.1, 0.3, 1.0, 3.0],
         state_length_prior: float = 0.7,
         state_length_prior_width: float = 0.3,
         local_variance: float = 1.0,

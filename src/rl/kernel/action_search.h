@@ -2,7 +2,7 @@
 //   greedy:     argmax mu(s, u)                   (best_action, and the max of fitted-Q targets)
 //   optimistic: argmax mu(s, u) + beta sigma(s, u)  (choose_action: upper-confidence exploration)
 // For a fixed state the model's mean separates into per-point weights times an action kernel,
-//   mu(s, u) = sum_i w_i exp(-|u - u_i|^2 / (2 la^2)) + b0 + b.u,
+//   mu(s, u) = sum_i q_i exp(-|u - u_i|^2 / (2 la^2)) + b0 + b.u,
 // so a grid of L levels per dimension (L^m <= search_points, corners included) costs one table of
 // m L n exponentials and L^m n products, not L^m full kernel evaluations. The greedy search then
 // climbs the gradient from the best grid point; the optimistic one also scores the greedy point
@@ -55,7 +55,7 @@ class ActionSearch {
   std::size_t levels_, grid_size_;
   double spacing_;
   std::size_t n_ = 0;  // model size at prepare()
-  Eigen::VectorXd state_weight_;  // v exp(-|s - s_i|^2 / (2 ls^2))
+  Eigen::VectorXd state_weight_;  // v exp(-|s - s_i|^2 / (2 ls^2)) + w
   Eigen::VectorXd mean_weight_;   // alpha_i * state_weight_i
   Eigen::VectorXd base_;          // c P_i
   Eigen::VectorXd slope_;         // c (P_i - 1 + rho)
@@ -63,6 +63,7 @@ class ActionSearch {
   double mean_base_ = 0;          // b0 = sum alpha_i base_i
   double self_polynomial_ = 0;    // P(s, s)
   double linear_weight_ = 0;      // c
+  double shared_weight_ = 0;      // w
   Eigen::MatrixXd table_;         // n x (action_dims * levels): exp(-(g_l - u_id)^2 / (2 la^2))
   Eigen::VectorXd product_;       // n: the action kernel of one grid point against each point
   Eigen::VectorXd grid_mean_;     // grid_size

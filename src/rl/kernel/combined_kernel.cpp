@@ -23,10 +23,12 @@ double kernel(const KernelShape& shape, const Hyperparameters& h, const double* 
     action_dist += (x[i] - y[i]) * (x[i] - y[i]);
   }
   double k = 0;
-  if (shape.local_variance > 0) {
-    k = shape.local_variance *
-        std::exp(-0.5 * (state_dist / (h.state_length * h.state_length) +
-                         action_dist / (h.action_length * h.action_length)));
+  if (shape.local_variance > 0 || h.shared_weight > 0) {
+    const double state_part =
+        shape.local_variance > 0
+            ? shape.local_variance * std::exp(-0.5 * state_dist / (h.state_length * h.state_length))
+            : 0.0;
+    k = (state_part + h.shared_weight) * std::exp(-0.5 * action_dist / (h.action_length * h.action_length));
   }
   if (h.linear_weight > 0) {
     const double p = polynomial(state_dot, h.state_degree);

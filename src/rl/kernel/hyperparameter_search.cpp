@@ -17,13 +17,14 @@ std::size_t HyperparameterAxes::axis_size(std::size_t axis) const {
     case 1: return action_lengths.size();
     case 2: return linear_weights.size();
     case 3: return noise_variances.size();
-    default: return state_degrees.size();
+    case 4: return state_degrees.size();
+    default: return shared_weights.size();
   }
 }
 
 Hyperparameters HyperparameterAxes::at(const GridIndex& i) const {
   return {state_lengths[i[0]], action_lengths[i[1]], linear_weights[i[2]], noise_variances[i[3]],
-          state_degrees[i[4]]};
+          state_degrees[i[4]], shared_weights[i[5]]};
 }
 
 GridIndex HyperparameterAxes::start() const {
@@ -74,8 +75,8 @@ HyperparameterSearch::HyperparameterSearch(const KernelShape& shape, Hyperparame
       centre_(axes_.start()),
       gram_(static_cast<Index>(capacity), static_cast<Index>(capacity)),
       scratch_(static_cast<Index>(capacity)) {
-  sweep_.candidates.reserve(1 + 2 * kAxes);
-  sweep_.scores.reserve(1 + 2 * kAxes);
+  sweep_.candidates.reserve(kMaxCandidates);
+  sweep_.scores.reserve(kMaxCandidates);
   sweep_.inputs.resize(static_cast<Index>(shape.input_dims()), static_cast<Index>(capacity));
   sweep_.targets.resize(static_cast<Index>(capacity));
 }
@@ -96,6 +97,15 @@ void HyperparameterSearch::begin_sweep() {
   sweep_.scores.clear();
   sweep_.candidates.push_back(centre_);
   for (std::size_t axis = 0; axis < kAxes; ++axis) {
+    if (is_structure_axis(axis)) {
+      for (std::size_t i = 0; i < axes_.axis_size(axis); ++i) {
+        if (i == centre_[axis]) continue;
+        GridIndex other = centre_;
+        other[axis] = i;
+        sweep_.candidates.push_back(other);
+      }
+      continue;
+    }
     if (centre_[axis] > 0) {
       GridIndex lower = centre_;
       --lower[axis];
@@ -161,7 +171,7 @@ bool HyperparameterSearch::restore(const GridIndex& centre, std::vector<GridInde
     }
     return true;
   };
-  if (!fits(centre) || candidates.size() > 1 + 2 * kAxes || scores.size() >= std::max<std::size_t>(candidates.size(), 1) ||
+  if (!fits(centre) || candidates.size() > kMaxCandidates || scores.size() >= std::max<std::size_t>(candidates.size(), 1) ||
       static_cast<std::size_t>(inputs.cols()) > capacity_ ||
       (inputs.cols() > 0 && inputs.rows() != static_cast<Index>(shape_.input_dims())) ||
       targets.size() != inputs.cols() || (!candidates.empty() && inputs.cols() == 0)) {
@@ -173,8 +183,8 @@ bool HyperparameterSearch::restore(const GridIndex& centre, std::vector<GridInde
   centre_ = centre;
   sweep_.candidates = std::move(candidates);
   sweep_.scores = std::move(scores);
-  sweep_.candidates.reserve(1 + 2 * kAxes);
-  sweep_.scores.reserve(1 + 2 * kAxes);
+  sweep_.candidates.reserve(kMaxCandidates);
+  sweep_.scores.reserve(kMaxCandidates);
   sweep_.points = static_cast<std::size_t>(inputs.cols());
   sweep_.inputs.leftCols(inputs.cols()) = inputs;
   sweep_.targets.head(targets.size()) = targets;

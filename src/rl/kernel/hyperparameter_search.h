@@ -22,12 +22,25 @@
 namespace fido::rl::kernel {
 
 inline constexpr std::size_t kFullSweepPoints = 32;
-inline constexpr std::size_t kAxes = 5;  // state length, action length, linear weight, noise, degree
+// state length, action length, linear weight, noise, degree, shared action weight
+inline constexpr std::size_t kAxes = 6;
+// The last axis is the kernel's structure, not a smooth scale: whether a response over the action
+// is shared by every state. Each sweep scores all its values, so that the search can jump to the
+// structure the data favour instead of climbing to it one step per sweep.
+inline constexpr std::size_t kFirstStructureAxis = 5;
+inline constexpr std::size_t kStructureAxes = 1;
+inline constexpr bool is_structure_axis(std::size_t axis) { return axis >= kFirstStructureAxis; }
+inline constexpr std::size_t kMaxGridValues = 16;  // the most values of one axis (validate())
+// The most candidates of one sweep: the centre, two neighbours on each smooth axis, and every
+// other value of each structure axis.
+inline constexpr std::size_t kMaxCandidates =
+    1 + 2 * (kAxes - kStructureAxes) + kStructureAxes * (kMaxGridValues - 1);
 using GridIndex = std::array<std::size_t, kAxes>;
 
 struct HyperparameterAxes {
   std::vector<double> state_lengths, action_lengths, linear_weights, noise_variances;
   std::vector<std::size_t> state_degrees;
+  std::vector<double> shared_weights;
   double state_length_prior = 0.7;
   double state_length_prior_width = 0.3;  // 0: no prior
 

@@ -21,7 +21,7 @@ namespace fido::rl::kernel {
 namespace {
 
 const KernelShape kShape{2, 2, 1.0, 0.1};  // 2 state and 2 action dimensions
-const Hyperparameters kH{0.5, 0.8, 0.1, 0.03, 2};
+const Hyperparameters kH{0.5, 0.8, 0.1, 0.03, 2, 0.3};  // a shared action weight of 0.3
 
 std::vector<double> random_point(Rng& rng, std::size_t dims) {
   std::vector<double> x(dims);
@@ -47,7 +47,8 @@ TEST(CombinedKernel, MatchesItsFormula) {
   const double y[] = {-0.1, 0.3, 0.1, 0.7};
   const double ds = 0.09 + 0.49, da = 0.16 + 2.89, dot = -0.02 - 0.12, uu = 0.05 - 0.7;
   const double p = (1 + dot) * (1 + dot);
-  const double expected = std::exp(-ds / (2 * 0.25) - da / (2 * 0.64)) + 0.1 * (p + (p - 1 + 0.1) * uu);
+  const double expected =
+      (std::exp(-ds / (2 * 0.25)) + 0.3) * std::exp(-da / (2 * 0.64)) + 0.1 * (p + (p - 1 + 0.1) * uu);
   EXPECT_NEAR(kernel(kShape, kH, x, y), expected, 1e-14);
   EXPECT_DOUBLE_EQ(kernel(kShape, kH, x, y), kernel(kShape, kH, y, x));
   EXPECT_DOUBLE_EQ(polynomial(0.5, 3), 3.375);
@@ -187,7 +188,7 @@ TEST(ActionSearch, GridLevels) {
 }
 
 HyperparameterAxes test_axes() {
-  return {{0.2, 0.5, 1.0, 2.0}, {0.4, 0.8, 1.6}, {0.0, 0.1, 1.0}, {0.01, 0.1}, {1, 2}, 0.7, 0.0};
+  return {{0.2, 0.5, 1.0, 2.0}, {0.4, 0.8, 1.6}, {0.0, 0.1, 1.0}, {0.01, 0.1}, {1, 2}, {0.0, 0.5}, 0.7, 0.0};
 }
 
 TEST(HyperparameterSearch, LogPosteriorIsTheGaussianLogLikelihood) {
@@ -227,11 +228,14 @@ TEST(HyperparameterSearch, ClimbsToTheBestGridPoint) {
       for (std::size_t c = 0; c < 3; ++c) {
         for (std::size_t d = 0; d < 2; ++d) {
           for (std::size_t e = 0; e < 2; ++e) {
-            const GridIndex index{a, b, c, d, e};
-            const double lp = log_posterior(kShape, axes, axes.at(index), model.inputs(), model.targets(), gram, scratch);
-            if (lp > best) {
-              best = lp;
-              best_index = index;
+            for (std::size_t f = 0; f < 2; ++f) {
+              const GridIndex index{a, b, c, d, e, f};
+              const double lp =
+                  log_posterior(kShape, axes, axes.at(index), model.inputs(), model.targets(), gram, scratch);
+              if (lp > best) {
+                best = lp;
+                best_index = index;
+              }
             }
           }
         }
@@ -258,6 +262,27 @@ TEST(HyperparameterSearch, ALargeMemoryScoresOneCandidatePerStep) {
   }
   search.step(model);  // the last candidate: the sweep ends
   EXPECT_TRUE(search.sweep().candidates.empty());
+}
+
+TEST(HyperparameterSearch, ASweepScoresEveryValueOfTheStructureAxis) {
+  // The shared action weight is a structure, not a scale: one sweep can jump across its grid.
+  const TransitionModel model = filled_model(60, 60, 81);
+  HyperparameterAxes axes = test_axes();
+  axes.shared_weights = {0.0, 0.1, 0.3, 1.0, 3.0};
+  HyperparameterSearch search(kShape, axes, 60);
+  search.step(model);  // begins the sweep at the start: the lower middle, 0.3
+  ASSERT_EQ(search.centre()[kFirstStructureAxis], 2u);
+  std::vector<bool> seen(5, false);
+  for (const GridIndex& c : search.sweep().candidates) {
+    bool only_structure_moved = true;
+    for (std::size_t axis = 0; axis < kAxes; ++axis) {
+      if (axis != kFirstStructureAxis && c[axis] != search.centre()[axis]) only_structure_moved = false;
+    }
+    if (only_structure_moved) seen[c[kFirstStructureAxis]] = true;
+  }
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_TRUE(seen[i]) << "shared weight " << axes.shared_weights[i];
+  // Each smooth axis contributes at most its two neighbours.
+  EXPECT_LE(search.sweep().candidates.size(), 1 + 2 * (kAxes - kStructureAxes) + 4);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-#include "rl/architecture_search.h"
+#include "rl/wire_fit/architecture_search.h"
 
 #include <algorithm>
 #include <cmath>

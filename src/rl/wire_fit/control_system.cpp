@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "rl/control_system_impl.h"
+#include "rl/wire_fit/control_system_impl.h"
 #include "util/checks.h"
 
 namespace fido {

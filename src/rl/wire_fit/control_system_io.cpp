@@ -9,7 +9,7 @@
 #include "persist/model_format.h"
 #include "persist/nn_io.h"
 #include "persist/replay_io.h"
-#include "rl/control_system_impl.h"
+#include "rl/wire_fit/control_system_impl.h"
 
 namespace fido::persist {
 

@@ -1,4 +1,4 @@
-#include "rl/action_selection.h"
+#include "rl/wire_fit/action_selection.h"
 
 #include <cmath>
 

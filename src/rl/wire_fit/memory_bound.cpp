@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "rl/control_system_impl.h"
+#include "rl/wire_fit/control_system_impl.h"
 #include "rl/heap_tally.h"
 
 namespace fido {

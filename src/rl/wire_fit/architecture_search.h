@@ -17,7 +17,7 @@
 
 #include "fido/rng.h"
 #include "rl/replay_memory.h"
-#include "rl/wire_fit_q.h"
+#include "rl/wire_fit/wire_fit_q.h"
 
 namespace fido::rl {
 

@@ -1,4 +1,4 @@
-#include "rl/wire_fit_q.h"
+#include "rl/wire_fit/wire_fit_q.h"
 
 #include <algorithm>
 #include <cmath>

@@ -9,7 +9,7 @@
 #include "rl/heap_tally.h"
 #include "rl/kernel/action_search.h"
 #include "rl/kernel/hyperparameter_search.h"
-#include "rl/kernel_q_learner_impl.h"
+#include "rl/kernel/kernel_q_learner_impl.h"
 
 namespace fido {
 
@@ -55,8 +55,8 @@ std::size_t memory_bound(const KernelQLearnerConfig& c) {
   // HyperparameterSearch: Gram matrix, scratch, the sweep (candidates, scores, snapshot).
   t.doubles(cap * cap);
   t.doubles(cap);
-  t.block((1 + 2 * rl::kernel::kAxes) * sizeof(rl::kernel::GridIndex));
-  t.doubles(1 + 2 * rl::kernel::kAxes);
+  t.block(rl::kernel::kMaxCandidates * sizeof(rl::kernel::GridIndex));
+  t.doubles(rl::kernel::kMaxCandidates);
   t.doubles(dx * cap);
   t.doubles(cap);
   // ActionSearch: six per-point vectors, the slope, the table, the grid's means, five actions.
@@ -78,16 +78,16 @@ std::size_t memory_bound(const KernelQLearnerConfig& c) {
   for (int i = 0; i < 3; ++i) t.doubles(std::max(d, m));
   const std::size_t memory_doubles = dx * cap + cap + d * cap + cap + cap * (cap + 1) / 2 + cap;
   const std::size_t snapshot_doubles = dx * cap + cap;
-  t.doubles(128 + (memory_doubles + snapshot_doubles + 4 * (d + m) + grids + 2 * (1 + 2 * rl::kernel::kAxes)) +
-          rl::kernel::kAxes * (1 + 2 * rl::kernel::kAxes));
+  t.doubles(128 + (memory_doubles + snapshot_doubles + 4 * (d + m) + grids + 2 * rl::kernel::kMaxCandidates) +
+          rl::kernel::kAxes * rl::kernel::kMaxCandidates);
   t.doubles(dx * cap);
   t.doubles(cap);
   t.doubles(d * cap);
   t.doubles(cap);
   t.doubles(cap * (cap + 1) / 2);
   t.doubles(cap);
-  t.block((1 + 2 * rl::kernel::kAxes) * sizeof(rl::kernel::GridIndex));
-  t.doubles(1 + 2 * rl::kernel::kAxes);
+  t.block(rl::kernel::kMaxCandidates * sizeof(rl::kernel::GridIndex));
+  t.doubles(rl::kernel::kMaxCandidates);
   t.doubles(dx * cap);
   t.doubles(cap);
   return t.total();

@@ -38,23 +38,7 @@ void check_grid(const std::vector<double>& grid, const char* field, bool zero_al
 void KernelQLearnerConfig::validate() const {
   require(state_dims > 0 && state_dims <= 1024, "state_dims", static_cast<double>(state_dims),
           "must be in [1, 1024]");
-  if (action_min.empty()) bad("action_min", "{}", "the action box must have at least one dimension");
-  if (action_min.size() > kKernelMaxActionDims) {
-    bad("action_min", std::to_string(action_min.size()) + " entries",
-        "must have at most " + std::to_string(kKernelMaxActionDims));
-  }
-  if (action_min.size() != action_max.size()) {
-    bad("action_max", std::to_string(action_max.size()) + " entries",
-        "must have as many entries as action_min");
-  }
-  for (std::size_t d = 0; d < action_min.size(); ++d) {
-    const std::string i = "[" + std::to_string(d) + "]";
-    if (!std::isfinite(action_min[d])) bad("action_min" + i, std::to_string(action_min[d]), "must be finite");
-    if (!std::isfinite(action_max[d])) bad("action_max" + i, std::to_string(action_max[d]), "must be finite");
-    if (!(action_min[d] < action_max[d])) {
-      bad("action_max" + i, std::to_string(action_max[d]), "must be greater than action_min");
-    }
-  }
+  util::check_action_box(kOwner, action_min, action_max, kKernelMaxActionDims);
   require(memory_capacity >= 2 && memory_capacity <= 1024, "memory_capacity",
           static_cast<double>(memory_capacity), "must be in [2, 1024]");
   require(discount >= 0 && discount < 1, "discount", discount, "must be in [0, 1)");
@@ -64,6 +48,7 @@ void KernelQLearnerConfig::validate() const {
   check_grid(action_length_scales, "action_length_scales", false);
   check_grid(linear_weights, "linear_weights", true);
   check_grid(noise_variances, "noise_variances", false);
+  check_grid(shared_action_weights, "shared_action_weights", true);
   for (std::size_t i = 0; i < noise_variances.size(); ++i) {
     if (noise_variances[i] < 1e-6) {
       bad("noise_variances[" + std::to_string(i) + "]", std::to_string(noise_variances[i]),
@@ -109,8 +94,9 @@ void KernelQLearnerConfig::validate() const {
   // Whether any kernel term is left.
   bool global = false;
   for (double c : linear_weights) global = global || c > 0;
+  for (double w : shared_action_weights) global = global || w > 0;
   if (local_variance == 0 && !global) {
-    bad("local_variance", "0", "with every linear weight 0 the kernel would be zero");
+    bad("local_variance", "0", "with every linear and shared action weight 0 the kernel would be zero");
   }
 }
 

@@ -7,7 +7,7 @@
 #include "persist/model_format.h"
 #include "persist/nn_io.h"
 #include "persist/replay_io.h"
-#include "rl/discrete_q_learner_impl.h"
+#include "rl/discrete/discrete_q_learner_impl.h"
 
 namespace fido::persist {
 

@@ -4,10 +4,10 @@
 #include <cstdint>
 
 #include "fido/control_system.h"
-#include "rl/action_selection.h"
-#include "rl/architecture_search.h"
+#include "rl/wire_fit/action_selection.h"
+#include "rl/wire_fit/architecture_search.h"
 #include "rl/replay_memory.h"
-#include "rl/wire_fit_q.h"
+#include "rl/wire_fit/wire_fit_q.h"
 
 namespace fido {
 

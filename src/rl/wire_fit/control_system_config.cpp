@@ -65,19 +65,7 @@ void check_work_bounds(const ControlSystemConfig& c) {
 
 void ControlSystemConfig::validate() const {
   require(state_dims > 0, "state_dims", static_cast<double>(state_dims), "must be > 0");
-  if (action_min.empty()) bad("action_min", "{}", "the action box must have at least one dimension");
-  if (action_min.size() != action_max.size()) {
-    bad("action_max", std::to_string(action_max.size()) + " entries",
-        "must have as many entries as action_min");
-  }
-  for (std::size_t d = 0; d < action_min.size(); ++d) {
-    const std::string i = "[" + std::to_string(d) + "]";
-    if (!std::isfinite(action_min[d])) bad("action_min" + i, std::to_string(action_min[d]), "must be finite");
-    if (!std::isfinite(action_max[d])) bad("action_max" + i, std::to_string(action_max[d]), "must be finite");
-    if (!(action_min[d] < action_max[d])) {
-      bad("action_max" + i, std::to_string(action_max[d]), "must be greater than action_min");
-    }
-  }
+  util::check_action_box(kOwner, action_min, action_max, kMaxDimensions);
   for (std::size_t l = 0; l < hidden_layers.size(); ++l) {
     if (hidden_layers[l] < min_hidden || hidden_layers[l] > max_hidden) {
       bad("hidden_layers[" + std::to_string(l) + "]", std::to_string(hidden_layers[l]),

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "rl/discrete_q_learner_impl.h"
+#include "rl/discrete/discrete_q_learner_impl.h"
 #include "util/checks.h"
 
 namespace fido {

@@ -17,7 +17,7 @@
 
 #include <Eigen/Cholesky>
 
-#include "rl/kernel_q_learner_impl.h"
+#include "rl/kernel/kernel_q_learner_impl.h"
 #include "util/checks.h"
 
 namespace fido {
@@ -34,8 +34,8 @@ kernel::KernelShape shape_of(const KernelQLearnerConfig& c) {
 }
 
 kernel::HyperparameterAxes axes_of(const KernelQLearnerConfig& c) {
-  return {c.state_length_scales, c.action_length_scales, c.linear_weights,   c.noise_variances,
-          c.state_degrees,       c.state_length_prior,   c.state_length_prior_width};
+  return {c.state_length_scales, c.action_length_scales, c.linear_weights, c.noise_variances, c.state_degrees,
+          c.shared_action_weights, c.state_length_prior, c.state_length_prior_width};
 }
 
 double log_normal_density(double y, double mean, double variance) {

@@ -1,6 +1,8 @@
 // Persistence of the whole KernelQLearner (persist/learner_io.h). Each persisted field is listed
 // once below, in its place in the file; archive.h says how to add or remove one. The memory's
 // Cholesky factor is stored, not recomputed, so that a loaded learner continues bit for bit.
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "fido/errors.h"
@@ -8,7 +10,7 @@
 #include "persist/archive.h"
 #include "persist/learner_io.h"
 #include "persist/model_format.h"
-#include "rl/kernel_q_learner_impl.h"
+#include "rl/kernel/kernel_q_learner_impl.h"
 
 namespace fido::persist {
 
@@ -26,6 +28,11 @@ void serialize(Ar& ar, C& c) {
   ar(c.linear_weights, "linear_weights");
   ar(c.noise_variances, "noise_variances");
   ar(c.state_degrees, "state_degrees");
+  ar.since(3, c.shared_action_weights, "shared_action_weights");
+  // Files from before the shared action term load without it, and behave as they did.
+  if constexpr (Ar::loading) {
+    if (ar.version() < 3) c.shared_action_weights = {0.0};
+  }
   ar(c.state_length_prior, "state_length_prior");
   ar(c.state_length_prior_width, "state_length_prior_width");
   ar(c.local_variance, "local_variance");
@@ -97,14 +104,26 @@ void serialize_state(Ar& ar, M& m) {
   ar(factor, "memory factor");
   ar(alpha, "memory alpha");
 
-  // The hyperparameter search: the grid point in use, and the sweep in progress.
-  rl::kernel::GridIndex centre{};
-  std::vector<rl::kernel::GridIndex> candidates;
+  // The hyperparameter search: the grid point in use, and the sweep in progress. A grid index is
+  // written as its first five axes (all that version 2 had) and, since version 3, the index of the
+  // shared action weight apart (kLaterAxes per index).
+  using FirstAxes = std::array<std::size_t, 5>;
+  constexpr std::size_t kLaterAxes = rl::kernel::kAxes - 5;
+  static_assert(kLaterAxes == 1);
+  FirstAxes centre{};
+  std::vector<FirstAxes> candidates;
+  std::vector<std::size_t> centre_later, candidates_later;
   std::vector<double> scores, snapshot_inputs, snapshot_targets;
   if constexpr (!Ar::loading) {
     const auto& sweep = m.search.sweep();
-    centre = m.search.centre();
-    candidates = sweep.candidates;
+    std::copy_n(m.search.centre().begin(), 5, centre.begin());
+    centre_later.assign(m.search.centre().begin() + 5, m.search.centre().end());
+    for (const rl::kernel::GridIndex& g : sweep.candidates) {
+      FirstAxes first{};
+      std::copy_n(g.begin(), 5, first.begin());
+      candidates.push_back(first);
+      candidates_later.insert(candidates_later.end(), g.begin() + 5, g.end());
+    }
     scores = sweep.scores;
     const auto points = static_cast<Index>(sweep.points);
     snapshot_inputs = columns(sweep.inputs.leftCols(points));
@@ -112,6 +131,8 @@ void serialize_state(Ar& ar, M& m) {
   }
   ar(centre, "hyperparameter grid index");
   ar(candidates, "hyperparameter candidates");
+  ar.since(3, centre_later, "hyperparameter grid index, later axes");
+  ar.since(3, candidates_later, "hyperparameter candidates, later axes");
   ar(scores, "hyperparameter scores");
   ar(snapshot_inputs, "hyperparameter snapshot inputs");
   ar(snapshot_targets, "hyperparameter snapshot targets");
@@ -131,7 +152,23 @@ void serialize_state(Ar& ar, M& m) {
     ar.require(n <= c.memory_capacity && inputs.size() == n * dx && next_states.size() == n * c.state_dims &&
                    targets.size() == n && alpha.size() == n,
                "the memory does not fit the config");
-    if (!m.search.restore(centre, std::move(candidates), std::move(scores),
+    if (ar.version() < 3) {
+      centre_later.assign(kLaterAxes, 0);
+      candidates_later.assign(kLaterAxes * candidates.size(), 0);
+    }
+    ar.require(centre_later.size() == kLaterAxes && candidates_later.size() == kLaterAxes * candidates.size(),
+               "the hyperparameter candidates do not fit");
+    const auto whole = [](const FirstAxes& first, const std::size_t* later) {
+      rl::kernel::GridIndex g{};
+      std::copy(first.begin(), first.end(), g.begin());
+      std::copy_n(later, kLaterAxes, g.begin() + 5);
+      return g;
+    };
+    std::vector<rl::kernel::GridIndex> whole_candidates;
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      whole_candidates.push_back(whole(candidates[i], candidates_later.data() + kLaterAxes * i));
+    }
+    if (!m.search.restore(whole(centre, centre_later.data()), std::move(whole_candidates), std::move(scores),
                           snapshot_inputs.empty() ? Eigen::MatrixXd(static_cast<Index>(dx), 0)
                                                   : as_matrix(ar, snapshot_inputs, dx, "the hyperparameter snapshot"),
                           as_vector(snapshot_targets))) {
