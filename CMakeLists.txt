@@ -68,6 +68,7 @@ add_library(fido
   src/persist/nn_io.cpp
   src/persist/replay_io.cpp
   src/rl/delayed_credit.cpp
+  src/rl/live_explorer.cpp
   src/rl/discrete/discrete_q_learner.cpp
   src/rl/discrete/discrete_q_learner_io.cpp
   src/rl/kernel/action_search.cpp

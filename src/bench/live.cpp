@@ -62,6 +62,8 @@ std::optional<std::size_t> train_live(sim::Task& task, Learner& learner,
     return person.interval + rng.uniform(-person.interval_jitter, person.interval_jitter);
   };
   DelayedCredit credit(person.credit);
+  const sim::TaskSpec spec = task.spec();
+  LiveExplorer explorer(person.explore, spec.action_min, spec.action_max);
   task.reset(seed);
   std::vector<double> state = task.observe(), previous_state, previous_action;
   std::vector<double> step_rewards;  // the task's reward of each step, by step
@@ -109,7 +111,7 @@ std::optional<std::size_t> train_live(sim::Task& task, Learner& learner,
                     state);
     }
     if (static_cast<double>(k) > max_steps) return std::nullopt;
-    std::vector<double> action = learner.choose_action(state);
+    std::vector<double> action = explorer.act(now, state, learner);
     step_rewards.push_back(task.step(action));
     previous_state = std::move(state);
     previous_action = std::move(action);
@@ -152,6 +154,7 @@ void LivePersonConfig::validate() const {
     fail("delay_max", delay_max, "finite and > delay_min");
   }
   credit.validate();
+  explore.validate();
 }
 
 LiveRunResult run_live(sim::Task& task, Learner& learner, const LivePersonConfig& person,
@@ -281,7 +284,10 @@ std::string live_report_text(const LiveBenchResult& result) {
       << p.interval << " +- " << p.interval_jitter << " s for the action taken "
       << std::setprecision(2) << p.delay_min << "-" << p.delay_max
       << " s before. Credit: window " << p.credit.window_min << "-" << p.credit.window_max
-      << " s, rule " << credit_rule_name(p.credit.rule) << ".\n"
+      << " s, rule " << credit_rule_name(p.credit.rule) << "; exploring "
+      << explore_mode_name(p.explore.mode);
+  if (p.explore.mode != ExploreMode::every) out << " (hold " << p.explore.hold << " s)";
+  out << ".\n"
       << result.runs << " runs (seeds " << result.base_seed << "-"
       << result.base_seed + result.runs - 1 << "), cap " << result.cap << " rewards.\n\n";
   out << std::left << std::setw(22) << "task" << std::setw(10) << "learner" << std::right
@@ -331,6 +337,8 @@ std::string live_bench_json(const LiveBenchResult& result) {
   j["delay_s"] = {p.delay_min, p.delay_max};
   j["credit_window_s"] = {p.credit.window_min, p.credit.window_max};
   j["credit_rule"] = std::string(credit_rule_name(p.credit.rule));
+  j["explore"] = std::string(explore_mode_name(p.explore.mode));
+  j["explore_hold_s"] = p.explore.hold;
   json results = json::array();
   for (const auto& s : result.results) {
     json r;

@@ -44,6 +44,7 @@ struct BenchOptions {
   std::string rate = "10";
   std::string credit_window = "0.2,1.0";
   std::string credit_rule = "relative";
+  std::string explore = "every";
 };
 
 std::uint64_t parse_count(std::string_view option, const std::string& text, std::uint64_t min) {
@@ -87,6 +88,11 @@ bench::LivePersonConfig make_person(const BenchOptions& options) {
   person.credit.window_max = parse_number("--credit-window", options.credit_window.substr(comma + 1));
   try {
     person.credit.rule = parse_credit_rule(options.credit_rule);
+    const std::size_t colon = options.explore.find(':');
+    person.explore.mode = parse_explore_mode(options.explore.substr(0, colon));
+    if (colon != std::string::npos) {
+      person.explore.hold = parse_number("--explore", options.explore.substr(colon + 1));
+    }
     person.validate();
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
@@ -361,6 +367,12 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
       ->check(CLI::IsMember(
           {"full", "relative", "scaled", "most_likely", "responsible", "responsibility"}))
       ->type_name("RULE")
+      ->capture_default_str();
+  bench_app->add_option("--explore", options.explore,
+                        "--person live: how the learner explores: every (choose_action at every "
+                        "step), or hold, offset, repeat with one exploring choice per HOLD seconds "
+                        "(include/fido/live_explorer.h)")
+      ->type_name("MODE[:HOLD]")
       ->capture_default_str();
 
   ServeOptions serve;

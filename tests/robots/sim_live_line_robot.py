@@ -21,7 +21,11 @@ def preward(readings, action):
     forward = (left + right) / 2
     return max(-1.0, min(1.0, 0.5 * steering + 0.5 * forward))
 
+LEARNER = 'kernel'
+
 def make(seed, kw):
+    if LEARNER == 'fido':
+        return fido.ControlSystem(state_dims=2, action_min=[-1, -1], action_max=[1, 1], seed=seed, **kw)
     return fido.KernelQLearner(state_dims=2, action_min=[-1, -1], action_max=[1, 1], seed=seed, **kw)
 
 def greedy(learner, seed, steps=300):
@@ -32,7 +36,55 @@ def greedy(learner, seed, steps=300):
         tot += preward(n, a); on += abs(n[0]) < 0.25
     return tot / steps, on / steps
 
-def train(seed, seconds, mode, rule, kw, period=(0.7, 1.3), delay=(0.3, 0.9), window=(0.2, 1.0), lag=0.0):
+class Explorer:
+    """How the learner acts at each tick while training: 'every' (choose_action every tick),
+    'hold:H' (choose_action once per H s, best_action between), 'offset:H' (choose_action once per
+    H s; between, best_action plus the offset it had from best_action, clipped), 'repeat:H' (the
+    same action for H s), 'episodes:P:H' (greedy; with probability P per tick an exploring offset
+    held for H s)."""
+    def __init__(self, spec, learner, rng):
+        parts = spec.split(':')
+        self.kind = parts[0]; self.L = learner; self.rng = rng
+        self.hold = float(parts[-1]) if len(parts) > 1 else 0.0
+        self.p = float(parts[1]) if self.kind == 'episodes' else 0.0
+        self.until = -1.0; self.offset = None; self.action = None
+
+    def act(self, t, s):
+        L = self.L
+        if self.kind == 'every':
+            return L.choose_action(s)
+        if self.kind == 'repeat':
+            if t >= self.until - 1e-9:
+                self.action = list(L.choose_action(s)); self.until = t + self.hold
+            return self.action
+        if self.kind == 'hold':
+            if t >= self.until - 1e-9:
+                self.until = t + self.hold
+                return L.choose_action(s)
+            return L.best_action(s)
+        if self.kind == 'offset':
+            if t >= self.until - 1e-9:
+                a = list(L.choose_action(s)); b = list(L.best_action(s))
+                self.offset = [x - y for x, y in zip(a, b)]; self.until = t + self.hold
+                return a
+            b = L.best_action(s)
+            return [max(-1.0, min(1.0, x + o)) for x, o in zip(b, self.offset)]
+        if self.kind == 'episodes':
+            if t >= self.until - 1e-9:
+                self.offset = None
+                if self.rng.random() < self.p:
+                    a = list(L.choose_action(s)); b = list(L.best_action(s))
+                    self.offset = [x - y for x, y in zip(a, b)]; self.until = t + self.hold
+                    return a
+            b = L.best_action(s)
+            if self.offset is None:
+                return b
+            return [max(-1.0, min(1.0, x + o)) for x, o in zip(b, self.offset)]
+        raise ValueError(spec)
+
+
+def train(seed, seconds, mode, rule, kw, period=(0.7, 1.3), delay=(0.3, 0.9), window=(0.2, 1.0), lag=0.0,
+          explore='every'):
     rng = random.Random(seed)
     robot = LineRobot(seed, 40, 1000, False, None)
     L = make(seed, kw)
@@ -45,8 +97,9 @@ def train(seed, seconds, mode, rule, kw, period=(0.7, 1.3), delay=(0.3, 0.9), wi
     t, k = 0.0, 0
     views = []  # (t, readings, action, state)
     nxt = rng.uniform(*period); nrew = 0
+    ex = Explorer(explore, L, random.Random(seed + 7))
     while t < seconds:
-        s = robot.sense(); a = L.choose_action(s); robot.act(a); n = robot.sense()
+        s = robot.sense(); a = ex.act(t, s); robot.act(a); n = robot.sense()
         credit.record(t, s, a, n); views.append((t, n, a, s))
         t1 = t + 0.1
         while nxt < t1:
@@ -58,6 +111,15 @@ def train(seed, seconds, mode, rule, kw, period=(0.7, 1.3), delay=(0.3, 0.9), wi
                 rt = max(nxt + lag, t)
                 if mode == 'oracle':
                     L.learn(v[3], v[2], r, v[1])
+                elif mode == 'mean':  # TAMER's credit on features: one point, the weighted mean
+                    got = []
+                    credit.reward(rt, r, lambda s_, a_, r_, n_: got.append((list(s_), list(a_), list(n_))))
+                    w = list(credit.last_credited_weights())
+                    if got:
+                        tw = sum(w)
+                        mean = lambda i: [sum(wj * g[i][d] for wj, g in zip(w, got)) / tw
+                                          for d in range(len(got[0][i]))]
+                        L.learn(mean(0), mean(1), r, mean(2))
                 else:
                     credit.reward(rt, r, L)
                 nrew += 1
@@ -73,11 +135,14 @@ if __name__ == '__main__':
     p.add_argument('--seconds', type=float, default=25)
     p.add_argument('--seeds', default='1,2,3,4,5,6,7,8')
     p.add_argument('--kw', default='{}')
+    p.add_argument('--explore', default='every')
+    p.add_argument('--learner', default='kernel')
     a = p.parse_args()
     kw = eval(a.kw)
+    LEARNER = a.learner
     res = []
     for seed in [int(x) for x in a.seeds.split(',')]:
-        L, n = train(seed, a.seconds, a.mode, a.rule, kw)
+        L, n = train(seed, a.seconds, a.mode, a.rule, kw, explore=a.explore)
         b = greedy(make(seed, kw), seed); g = greedy(L, seed)
         res.append((b, g))
         print(f"seed {seed}: {n} rewards  reward {b[0]:.2f}->{g[0]:.2f}  online {b[1]:.2f}->{g[1]:.2f}", flush=True)

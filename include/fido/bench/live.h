@@ -14,6 +14,7 @@
 #include "fido/bench/bench.h"
 #include "fido/delayed_credit.h"
 #include "fido/learner.h"
+#include "fido/live_explorer.h"
 #include "fido/sim/task.h"
 
 namespace fido::bench {
@@ -25,6 +26,7 @@ struct LivePersonConfig {
   double delay_min = 0.3;        // seconds between the rated action and its reward, >= 0
   double delay_max = 0.9;        // > delay_min
   DelayedCreditConfig credit;    // the learner's side: window and rule
+  LiveExplorerConfig explore;    // how the learner explores (fido::LiveExplorer)
   // Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
