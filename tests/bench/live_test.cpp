@@ -86,6 +86,28 @@ TEST(LivePerson, RefusesALearnerWithoutLearnAndABadPerson) {
   person = {};
   person.rate = 0.0;
   EXPECT_THROW(person.validate(), std::invalid_argument);
+  person = {};
+  person.explore.hold = -1.0;
+  EXPECT_THROW(person.validate(), std::invalid_argument);
+}
+
+// --explore reaches the live loop: with a choice held for the whole run, the kernel learner
+// explores once per run, so it learns other points than exploring at every step.
+TEST(LivePerson, TheExploreModeIsTheLoops) {
+  LivePersonConfig every, held;
+  held.explore = {.mode = ExploreMode::hold, .hold = 1e6};
+  std::size_t differ = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    testing::CopyTask a, b;
+    auto la = make_learner({LearnerKind::kernel}, a.spec(), seed);
+    auto lb = make_learner({LearnerKind::kernel}, b.spec(), seed);
+    const LiveRunResult ra = run_live(a, *la, every, 15, seed);
+    const LiveRunResult rb = run_live(b, *lb, held, 15, seed);
+    (void)ra;
+    (void)rb;
+    for (double v : {0.1, 0.3, 0.5, 0.7, 0.9}) differ += la->best_action({v}) != lb->best_action({v});
+  }
+  EXPECT_GE(differ, 1u);
 }
 
 }  // namespace

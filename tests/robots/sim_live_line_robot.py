@@ -3,8 +3,12 @@
 line_robot.py at 10 Hz, a person rewarding every 1 s +- 0.3 s what it saw 0.3-0.9 s before, the
 credit through fido.DelayedCredit, then 300 greedy steps. docs/live-training.md has its figures.
 
-    python3 tests/robots/sim_live_line_robot.py BUILD/python --mode live|oracle|lockstep \
-        [--rule RULE] [--seconds 25] [--seeds 1,...,8]
+    python3 tests/robots/sim_live_line_robot.py BUILD/python --mode live|oracle|mean|lockstep \
+        [--rule RULE] [--seconds 25] [--seeds 1,...,8] [--explore every|hold:H|offset:H|repeat:H|episodes:P:H] \
+        [--learner kernel|fido]
+
+--mode mean: one learn() per reward at the credit-weighted mean state, action and next state
+(TAMER's credit on features); --explore: see Explorer (fido::LiveExplorer's modes, in Python).
 """
 import sys, os, random, math, argparse, statistics
 HERE = os.path.dirname(os.path.abspath(__file__))

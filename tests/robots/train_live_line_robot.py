@@ -16,6 +16,14 @@ Then each trained model, and a new one for the baseline, runs greedily (`--mode 
 have given. It passes when the trained policy beats the untrained one by MARGIN on at least
 --min-better of the seeds, and every trained server kept moving (at least 80 % of the actions
 --rate asks for) and saved its model at exit. Exit 0 on success, 1 on a failed check.
+
+It does not assert that the robot follows the line, because it does not: measured at commit
+c97cd2f (kernel learner, seeds 1-4, 25 s, ~23 rewards each), the greedy mean person reward went
+from -0.49/-0.45/-0.46/-0.43 untrained to -0.38/0.35/0.23/-0.11 trained, but the share of steps on
+the line from 0.18/0.28/0.25/0.26 to 0.00/0.07/0.22/0.02: live credit teaches driving forward, not
+steering. The offline replay (sim_live_line_robot.py, 16 seeds) agrees, with every exploration
+mode tried (docs/live-training.md, "Coherent exploration"). Both shares are printed, with their
+means, so that a change that makes it follow the line shows here.
 """
 import argparse, os, random, subprocess, sys, tempfile, threading, time
 
@@ -93,6 +101,7 @@ def main():
     a = p.parse_args()
     seeds = [int(x) for x in a.seeds.split(",")]
     failed, better = False, 0
+    on_shares = []  # (untrained, trained) share of greedy steps on the line, per seed
     with tempfile.TemporaryDirectory() as tmp:
         servers = {s: LiveServer(a.fido, s, os.path.join(tmp, f"live{s}.fido")) for s in seeds}
         results = {s: {} for s in seeds}
@@ -136,10 +145,14 @@ def main():
             moving = r["actions"] >= 0.8 * RATE * r["seconds"]
             failed |= not moving
             better += after >= before + MARGIN
+            on_shares.append((on_before, on_after))
             print(f"seed {seed}: {r['posted']} rewards posted late, {r['credited']} steps credited, "
                   f"{r['actions']} actions in {r['seconds']:.1f} s ({'moving' if moving else 'NOT MOVING: FAILED'}); "
                   f"greedy mean person reward {before:.2f} untrained -> {after:.2f} trained; on the "
                   f"line {on_before:.2f} -> {on_after:.2f}", flush=True)
+    if on_shares:
+        print("mean share on the line: untrained %.2f, trained %.2f" % (
+            sum(b for b, _ in on_shares) / len(on_shares), sum(t for _, t in on_shares) / len(on_shares)))
     print(f"{better} of {len(seeds)} seeds beat the untrained policy by {MARGIN} "
           f"(at least {a.min_better} must)")
     return 1 if failed or better < a.min_better else 0
