@@ -13,8 +13,8 @@ once, a server each, for --seconds of wall time.
 
 Then each trained model, and a new one for the baseline, runs greedily (`--mode run`, lockstep at
 200 Hz, so that it is quick) for --run-steps actions; the score is the mean reward the person would
-have given. It passes when the trained policy beats the untrained one by MARGIN on at least
---min-better of the seeds, and every trained server kept moving (at least 80 % of the actions
+have given. It passes when the trained policy's score beats the untrained one's by at least
+MEAN_GAIN on average over the seeds, and every trained server kept moving (at least 80 % of the actions
 --rate asks for) and saved its model at exit. Exit 0 on success, 1 on a failed check.
 
 It does not assert that the robot follows the line, because it does not: measured at commit
@@ -32,7 +32,14 @@ sys.path.insert(0, HERE)
 from train_line_robot import ROBOT, TOKEN, person_reward  # noqa: E402
 import train_line_robot as lockstep  # noqa: E402
 
-MARGIN = 0.2     # the trained greedy policy's mean person reward - the untrained one's, at least
+# The bar, from measurement (commit a6224c5, kernel learner, 25 s): the gain (trained score -
+# untrained score) of one seed is 0.45 on average with a spread of about 0.34 (the offline replay,
+# sim_live_line_robot.py, seeds 1-32: 23 of 32 gain >= 0.2); the mean gain of 4 seeds was 0.19-0.72
+# over its 8 groups of 4, and 0.48 and 0.38 in two runs of this test. The earlier bar, a gain >= 0.2
+# on 3 of 4 seeds, fails about one run in three at that rate (2 of 4 in one of those runs). The mean
+# of 4 seeds falls below 0.1 about one run in 50; an untrained policy's gain is 0.
+MEAN_GAIN = 0.1
+MARGIN = 0.2     # reported: the seeds whose gain is at least this
 RATE = 10.0      # Hz: the robot's step (line_robot.py simulates 0.1 s per step)
 
 
@@ -96,12 +103,14 @@ def main():
     p.add_argument("fido")
     p.add_argument("--seeds", default="1,2,3,4")
     p.add_argument("--seconds", type=float, default=25.0, help="wall time of live training")
-    p.add_argument("--min-better", type=int, default=3, help="seeds that must beat untrained")
+    p.add_argument("--min-gain", type=float, default=MEAN_GAIN,
+                   help="the mean gain over the seeds the trained policy must reach")
     p.add_argument("--run-steps", type=int, default=300)
     a = p.parse_args()
     seeds = [int(x) for x in a.seeds.split(",")]
     failed, better = False, 0
     on_shares = []  # (untrained, trained) share of greedy steps on the line, per seed
+    gains = []  # trained score - untrained score, per seed
     with tempfile.TemporaryDirectory() as tmp:
         servers = {s: LiveServer(a.fido, s, os.path.join(tmp, f"live{s}.fido")) for s in seeds}
         results = {s: {} for s in seeds}
@@ -145,6 +154,7 @@ def main():
             moving = r["actions"] >= 0.8 * RATE * r["seconds"]
             failed |= not moving
             better += after >= before + MARGIN
+            gains.append(after - before)
             on_shares.append((on_before, on_after))
             print(f"seed {seed}: {r['posted']} rewards posted late, {r['credited']} steps credited, "
                   f"{r['actions']} actions in {r['seconds']:.1f} s ({'moving' if moving else 'NOT MOVING: FAILED'}); "
@@ -153,9 +163,10 @@ def main():
     if on_shares:
         print("mean share on the line: untrained %.2f, trained %.2f" % (
             sum(b for b, _ in on_shares) / len(on_shares), sum(t for _, t in on_shares) / len(on_shares)))
-    print(f"{better} of {len(seeds)} seeds beat the untrained policy by {MARGIN} "
-          f"(at least {a.min_better} must)")
-    return 1 if failed or better < a.min_better else 0
+    mean_gain = sum(gains) / len(gains) if gains else float("nan")
+    print(f"{better} of {len(seeds)} seeds beat the untrained policy by {MARGIN}; mean gain "
+          f"{mean_gain:.2f} (at least {a.min_gain} must)")
+    return 1 if failed or len(gains) < len(seeds) or not mean_gain >= a.min_gain else 0
 
 
 if __name__ == "__main__":
