@@ -132,6 +132,10 @@ class KernelQLearner final : public Learner {
     double mean = 0, sd = 0;
   };
   QPrediction predict(std::span<const double> state, std::span<const double> action) const;
+  QPrediction predict(std::initializer_list<double> state, std::initializer_list<double> action) const {
+    return predict(std::span<const double>(state.begin(), state.size()),
+                   std::span<const double>(action.begin(), action.size()));
+  }
 
   // The posterior standard deviation of Q at the last action chosen, as a share of its prior
   // standard deviation there: 1 knows nothing, 0 is certain. 1 before the first choice.

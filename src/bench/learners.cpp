@@ -14,7 +14,8 @@ constexpr std::array kFidoAblations = {Ablation::replay, Ablation::temperature,
                                        Ablation::adadelta};
 
 constexpr std::array kKernelAblations = {Ablation::local,   Ablation::global,   Ablation::search,
-                                         Ablation::refresh, Ablation::optimism, Ablation::forgetting};
+                                         Ablation::refresh, Ablation::optimism, Ablation::forgetting,
+                                         Ablation::shared};
 
 // The table of kinds: one entry per LearnerKind, in the order of `--learner all`.
 constexpr std::array kLearnerKinds = {
@@ -114,6 +115,7 @@ std::string_view ablation_name(Ablation ablation) {
     case Ablation::refresh: return "refresh";
     case Ablation::optimism: return "optimism";
     case Ablation::forgetting: return "forgetting";
+    case Ablation::shared: return "shared";
   }
   return "?";
 }
@@ -132,6 +134,7 @@ std::string_view ablation_description(Ablation ablation) {
     case Ablation::refresh: return "targets never refreshed";
     case Ablation::optimism: return "greedy actions, no optimism";
     case Ablation::forgetting: return "no change detector";
+    case Ablation::shared: return "no shared action term (w = 0)";
   }
   return "?";
 }
@@ -200,11 +203,13 @@ KernelQLearnerConfig kernel_config(const sim::TaskSpec& task, Ablation ablation,
       c.linear_weights = {middle(c.linear_weights)};
       c.noise_variances = {middle(c.noise_variances)};
       c.state_degrees = {middle(c.state_degrees)};
+      c.shared_action_weights = {middle(c.shared_action_weights)};
       break;
     }
     case Ablation::refresh: c.targets_per_reward = 0; break;
     case Ablation::optimism: c.exploration = 0; break;
     case Ablation::forgetting: c.change_window = 0; break;
+    case Ablation::shared: c.shared_action_weights = {0.0}; break;
     default: break;  // none, or another kind's
   }
   return c;

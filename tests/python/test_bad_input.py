@@ -164,6 +164,8 @@ def test_discrete_q_learner_rejects_a_bad_config(keywords, error, message):
     (dict(noise_variances=[1e-9]), ValueError, "noise_variances"),
     (dict(state_degrees=[5]), ValueError, r"state_degrees\[0\]"),
     (dict(state_degrees=[2.0]), TypeError, r"state_degrees\[0\] must be an int"),
+    (dict(shared_action_weights=[0.0, -1.0]), ValueError, r"shared_action_weights\[1\]"),
+    (dict(shared_action_weights=[]), ValueError, "shared_action_weights"),
     (dict(exploration="optimistic"), TypeError, "exploration must be a real number, not str"),
     (dict(exploration=-1.0), ValueError, "exploration"),
     (dict(seed=2**64), ValueError, "seed = 18446744073709551616: must be < 2\\*\\*64"),

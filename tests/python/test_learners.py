@@ -170,8 +170,10 @@ def test_keywords_set_the_config_and_config_rebuilds_it():
     assert discrete.config["actions"] == [[0.0], [0.25], [0.5], [0.75], [1.0]]
     kernel = kernel_flash_learner(memory_capacity=64, discount=0.5, state_length_scales=(0.2, 0.4),
                                   state_degrees=np.array([1, 2]), noise_variances=np.array([0.02]),
-                                  exploration=0.5, change_window=0, seed=2**64 - 1)
+                                  exploration=0.5, change_window=0, seed=2**64 - 1,
+                                  shared_action_weights=(0.0, 2.0))
     config = kernel.config
+    assert config["shared_action_weights"] == [0.0, 2.0]
     assert config["memory_capacity"] == 64 and config["discount"] == 0.5
     assert config["state_length_scales"] == [0.2, 0.4] and config["state_degrees"] == [1, 2]
     assert config["noise_variances"] == [0.02] and config["exploration"] == 0.5

@@ -43,6 +43,7 @@ enum class Ablation {
   refresh,     // targets_per_reward = 0: a target stays as computed when its point came
   optimism,    // exploration = 0: greedy actions
   forgetting,  // change_window = 0: no change detector
+  shared,      // shared_action_weights = {0}: no action response shared by every state
 };
 
 // One row of the table of kinds.
