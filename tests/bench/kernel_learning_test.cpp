@@ -1,4 +1,5 @@
-// The kernel learner on the benchmark's five simulated tasks (docs/benchmark.md), by the
+// The kernel learner on the benchmark's five simulated tasks (docs/benchmark.md) and two hardware
+// tasks (docs/hardware-tasks.md), by the
 // benchmark's own protocol (bench::run_one), over 40 fixed seeds each: every task is solved on
 // nearly every seed, within bars looser than the 400-run bounds of the README (a 40-run median
 // moves by several rewards between seed sets).
@@ -53,5 +54,11 @@ TEST(KernelLearning, Float) { expect_learns("float", 39, 12); }
 TEST(KernelLearning, Drive) { expect_learns("drive", 39, 14); }
 TEST(KernelLearning, Line) { expect_learns("line", 38, 80); }
 TEST(KernelLearning, NoisyLine) { expect_learns("noisy-line", 38, 80); }
+
+// The two hardware tasks whose best action is the same in every state, which the shared action
+// term is for. Seeds 1-40 measured 40/40 at median 27 (stay-still) and 40/40 at median 41
+// (drive-straight); without the term (shared_action_weights {0}) 40/40 at 94 and 33/40 at 133.
+TEST(KernelLearning, StayStill) { expect_learns("stay-still", 39, 45); }
+TEST(KernelLearning, DriveStraight) { expect_learns("drive-straight", 37, 80); }
 
 }  // namespace
