@@ -449,6 +449,12 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
                         "seconds before it")
       ->type_name("MIN,MAX")
       ->capture_default_str();
+  serve_app->add_option("--explore", serve.explore,
+                        "--pace live: how the learner explores: every (choose_action at every "
+                        "step), or hold, offset, repeat with one exploring choice per HOLD seconds "
+                        "(include/fido/live_explorer.h)")
+      ->type_name("MODE[:HOLD]")
+      ->capture_default_str();
   serve_app->add_option("--credit-rule", serve.credit_rule,
                         "--pace live: how a reward's credit enters the learning (the default, or "
                         "another rule of include/fido/delayed_credit.h)")

@@ -53,6 +53,7 @@ void SessionConfig::validate() const {
   if (model && model->empty()) throw std::invalid_argument("model must not be an empty path");
   if (pace != Pace::lockstep && pace != Pace::live) throw std::invalid_argument("pace is unknown");
   credit.validate();
+  explore.validate();
   if (pace == Pace::live && autoreward) {
     throw std::invalid_argument("autoreward is for the lockstep pace (the taskmaster rewards each "
                                 "action at once), not live");
@@ -169,7 +170,10 @@ struct TrainingSession::State {
   void live_step() {
     const double t = now_s();
     state = robot->sense();
-    action = learner->choose_action(state);
+    if (!explorer) {
+      explorer.emplace(config.explore, robot->spec().action_min, robot->spec().action_max);
+    }
+    action = explorer->act(t, state, *learner);
     robot->act(action);
     outputs = action;
     ++actions;
@@ -222,6 +226,7 @@ struct TrainingSession::State {
     rewarded_action.clear();
     credit.clear();
     recorded_actions.clear();
+    explorer.reset();  // the next live step explores afresh (and takes the robot's action box)
   }
 
   // Train mode, waiting for a reward: the robot outputs its stop action, once.
@@ -514,6 +519,7 @@ struct TrainingSession::State {
   // Live pace: the steps a reward may reach, and (action time, action number) of each, for the
   // timeline.
   DelayedCredit credit;
+  std::optional<LiveExplorer> explorer;  // live: made at the first live step
   std::deque<std::pair<double, std::uint64_t>> recorded_actions;
   std::optional<std::size_t> last_credited;
   std::vector<std::uint64_t> credited_actions;

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "fido/delayed_credit.h"
+#include "fido/live_explorer.h"
 #include "fido/serve/robot.h"
 #include "fido/sim/geometry.h"
 
@@ -65,6 +66,8 @@ struct SessionConfig {
   // Live pace: the window of delays a reward is credited over (seconds) and how many steps are
   // kept for it. Not with autoreward (the taskmaster rewards at once: lockstep's protocol).
   DelayedCreditConfig credit;
+  // Live pace: how the learner explores (fido::LiveExplorer; docs/live-training.md).
+  LiveExplorerConfig explore;
 
   // Throws std::invalid_argument naming the first bad field.
   void validate() const;
