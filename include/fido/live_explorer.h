@@ -1,10 +1,10 @@
-// How a learner that acts without waiting explores (docs/live-training.md, "Exploration at the live
-// pace"). At the live pace a person's reward is spread over the ~8 steps of its credit window
+// How a learner that acts without waiting explores (docs/live-training.md, "Coherent
+// exploration"). At the live pace a person's reward is spread over the ~8 steps of its credit window
 // (fido::DelayedCredit); a learner that calls choose_action() at every step takes a different
 // exploring action at each of them, so the reward is smeared over unrelated actions. LiveExplorer
 // can instead keep the behaviour inside a window coherent:
 //
-//   every   choose_action() at every step (the learner's own exploration; the default)
+//   every   choose_action() at every step (the learner's own exploration)
 //   hold    choose_action() once per `hold` seconds, best_action() (greedy) at the steps between
 //   offset  choose_action() once per `hold` seconds; at the steps between, best_action() plus the
 //           offset that exploring action had from best_action() then, clipped to the action box
@@ -14,13 +14,15 @@
 //   fido::LiveExplorer explorer({.mode = fido::ExploreMode::hold, .hold = 0.8});
 //   auto action = explorer.act(now, state, learner);
 //
-// The class never reads a clock and draws no random numbers of its own. Not thread-safe.
+// default_live_explorer() gives the measured choice for a learner. The class never reads a clock
+// and draws no random numbers of its own. Not thread-safe.
 #pragma once
 
 #include <span>
 #include <string_view>
 #include <vector>
 
+#include "fido/delayed_credit.h"
 #include "fido/learner.h"
 
 namespace fido {
@@ -38,6 +40,11 @@ struct LiveExplorerConfig {
   // Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
+
+// The live pace's exploration when none is asked for, by measurement (docs/live-training.md,
+// "Coherent exploration"): for Fido's ControlSystem, offset held for the credit window's length
+// (window_max - window_min); for any other learner (the kernel learner), every.
+LiveExplorerConfig default_live_explorer(const Learner& learner, const DelayedCreditConfig& credit);
 
 class LiveExplorer {
  public:

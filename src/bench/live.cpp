@@ -63,7 +63,8 @@ std::optional<std::size_t> train_live(sim::Task& task, Learner& learner,
   };
   DelayedCredit credit(person.credit);
   const sim::TaskSpec spec = task.spec();
-  LiveExplorer explorer(person.explore, spec.action_min, spec.action_max);
+  LiveExplorer explorer(person.explore ? *person.explore : default_live_explorer(learner, person.credit),
+                        spec.action_min, spec.action_max);
   task.reset(seed);
   std::vector<double> state = task.observe(), previous_state, previous_action;
   std::vector<double> step_rewards;  // the task's reward of each step, by step
@@ -154,7 +155,7 @@ void LivePersonConfig::validate() const {
     fail("delay_max", delay_max, "finite and > delay_min");
   }
   credit.validate();
-  explore.validate();
+  if (explore) explore->validate();
 }
 
 LiveRunResult run_live(sim::Task& task, Learner& learner, const LivePersonConfig& person,
@@ -285,8 +286,11 @@ std::string live_report_text(const LiveBenchResult& result) {
       << std::setprecision(2) << p.delay_min << "-" << p.delay_max
       << " s before. Credit: window " << p.credit.window_min << "-" << p.credit.window_max
       << " s, rule " << credit_rule_name(p.credit.rule) << "; exploring "
-      << explore_mode_name(p.explore.mode);
-  if (p.explore.mode != ExploreMode::every) out << " (hold " << p.explore.hold << " s)";
+      << (p.explore ? std::string(explore_mode_name(p.explore->mode))
+                    : std::string("by default (fido: offset, kernel: every)"));
+  if (p.explore && p.explore->mode != ExploreMode::every) {
+    out << " (hold " << p.explore->hold << " s)";
+  }
   out << ".\n"
       << result.runs << " runs (seeds " << result.base_seed << "-"
       << result.base_seed + result.runs - 1 << "), cap " << result.cap << " rewards.\n\n";
@@ -337,8 +341,8 @@ std::string live_bench_json(const LiveBenchResult& result) {
   j["delay_s"] = {p.delay_min, p.delay_max};
   j["credit_window_s"] = {p.credit.window_min, p.credit.window_max};
   j["credit_rule"] = std::string(credit_rule_name(p.credit.rule));
-  j["explore"] = std::string(explore_mode_name(p.explore.mode));
-  j["explore_hold_s"] = p.explore.hold;
+  j["explore"] = p.explore ? std::string(explore_mode_name(p.explore->mode)) : "default";
+  j["explore_hold_s"] = p.explore ? json(p.explore->hold) : json(nullptr);
   json results = json::array();
   for (const auto& s : result.results) {
     json r;

@@ -44,7 +44,7 @@ struct BenchOptions {
   std::string rate = "10";
   std::string credit_window = "0.2,1.0";
   std::string credit_rule = "relative";
-  std::string explore = "every";
+  std::string explore;  // empty: default_live_explorer
 };
 
 std::uint64_t parse_count(std::string_view option, const std::string& text, std::uint64_t min) {
@@ -88,10 +88,14 @@ bench::LivePersonConfig make_person(const BenchOptions& options) {
   person.credit.window_max = parse_number("--credit-window", options.credit_window.substr(comma + 1));
   try {
     person.credit.rule = parse_credit_rule(options.credit_rule);
-    const std::size_t colon = options.explore.find(':');
-    person.explore.mode = parse_explore_mode(options.explore.substr(0, colon));
-    if (colon != std::string::npos) {
-      person.explore.hold = parse_number("--explore", options.explore.substr(colon + 1));
+    if (!options.explore.empty()) {
+      const std::size_t colon = options.explore.find(':');
+      LiveExplorerConfig explore;
+      explore.mode = parse_explore_mode(options.explore.substr(0, colon));
+      if (colon != std::string::npos) {
+        explore.hold = parse_number("--explore", options.explore.substr(colon + 1));
+      }
+      person.explore = explore;
     }
     person.validate();
   } catch (const std::invalid_argument& e) {
@@ -371,9 +375,9 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
   bench_app->add_option("--explore", options.explore,
                         "--person live: how the learner explores: every (choose_action at every "
                         "step), or hold, offset, repeat with one exploring choice per HOLD seconds "
-                        "(include/fido/live_explorer.h)")
-      ->type_name("MODE[:HOLD]")
-      ->capture_default_str();
+                        "(include/fido/live_explorer.h). Default: offset for fido (HOLD: the "
+                        "credit window's length), every for kernel")
+      ->type_name("MODE[:HOLD]");
 
   ServeOptions serve;
   CLI::App* serve_app = app.add_subcommand(
@@ -452,9 +456,9 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
   serve_app->add_option("--explore", serve.explore,
                         "--pace live: how the learner explores: every (choose_action at every "
                         "step), or hold, offset, repeat with one exploring choice per HOLD seconds "
-                        "(include/fido/live_explorer.h)")
-      ->type_name("MODE[:HOLD]")
-      ->capture_default_str();
+                        "(include/fido/live_explorer.h). Default: offset for fido (HOLD: the "
+                        "credit window's length), every for kernel")
+      ->type_name("MODE[:HOLD]");
   serve_app->add_option("--credit-rule", serve.credit_rule,
                         "--pace live: how a reward's credit enters the learning (the default, or "
                         "another rule of include/fido/delayed_credit.h)")

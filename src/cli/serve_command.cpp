@@ -93,15 +93,17 @@ serve::SessionConfig session_config(const ServeOptions& o) {
   c.pace = *pace;
   c.credit = credit_window(o.credit_window);
   if (!o.credit_rule.empty()) c.credit.rule = parse_credit_rule(o.credit_rule);
-  try {
+  if (!o.explore.empty()) try {
     const std::size_t colon = o.explore.find(':');
-    c.explore.mode = parse_explore_mode(o.explore.substr(0, colon));
+    LiveExplorerConfig explore;
+    explore.mode = parse_explore_mode(o.explore.substr(0, colon));
     if (colon != std::string::npos) {
       std::size_t used = 0;
       const std::string hold = o.explore.substr(colon + 1);
-      c.explore.hold = std::stod(hold, &used);
+      explore.hold = std::stod(hold, &used);
       if (used != hold.size()) throw std::invalid_argument("bad hold");
     }
+    c.explore = explore;
   } catch (const std::exception&) {
     throw UsageError("--explore must be every, hold, offset or repeat, with :HOLD seconds > 0 "
                      "for the last three (e.g. offset:0.8), not '" + o.explore + "'");

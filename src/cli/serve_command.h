@@ -26,7 +26,7 @@ struct ServeOptions {
   std::string pace = "lockstep";         // lockstep or live
   std::string credit_window = "0.2,1.0";  // live: MIN,MAX seconds
   std::string credit_rule;                // live: a CreditRule's name; empty: the default
-  std::string explore = "every";          // live: MODE[:HOLD] (fido::LiveExplorer)
+  std::string explore;                    // live: MODE[:HOLD]; empty: the learner's default
   std::uint64_t seed = 0;
   bool quiet_qr = false;  // no QR code (scripts, tests)
 };

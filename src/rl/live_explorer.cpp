@@ -7,6 +7,8 @@
 #include <utility>
 #include <string>
 
+#include "fido/control_system.h"
+
 namespace fido {
 
 std::string_view explore_mode_name(ExploreMode mode) {
@@ -26,6 +28,14 @@ ExploreMode parse_explore_mode(std::string_view name) {
   }
   throw std::invalid_argument("explore mode must be every, hold, offset or repeat, got '" +
                               std::string(name) + "'");
+}
+
+LiveExplorerConfig default_live_explorer(const Learner& learner,
+                                         const DelayedCreditConfig& credit) {
+  if (dynamic_cast<const ControlSystem*>(&learner) != nullptr) {
+    return {.mode = ExploreMode::offset, .hold = credit.window_max - credit.window_min};
+  }
+  return {.mode = ExploreMode::every};
 }
 
 void LiveExplorerConfig::validate() const {

@@ -53,7 +53,7 @@ void SessionConfig::validate() const {
   if (model && model->empty()) throw std::invalid_argument("model must not be an empty path");
   if (pace != Pace::lockstep && pace != Pace::live) throw std::invalid_argument("pace is unknown");
   credit.validate();
-  explore.validate();
+  if (explore) explore->validate();
   if (pace == Pace::live && autoreward) {
     throw std::invalid_argument("autoreward is for the lockstep pace (the taskmaster rewards each "
                                 "action at once), not live");
@@ -171,7 +171,9 @@ struct TrainingSession::State {
     const double t = now_s();
     state = robot->sense();
     if (!explorer) {
-      explorer.emplace(config.explore, robot->spec().action_min, robot->spec().action_max);
+      explorer.emplace(config.explore ? *config.explore
+                                      : default_live_explorer(*learner, config.credit),
+                       robot->spec().action_min, robot->spec().action_max);
     }
     action = explorer->act(t, state, *learner);
     robot->act(action);

@@ -87,7 +87,7 @@ TEST(LivePerson, RefusesALearnerWithoutLearnAndABadPerson) {
   person.rate = 0.0;
   EXPECT_THROW(person.validate(), std::invalid_argument);
   person = {};
-  person.explore.hold = -1.0;
+  person.explore = LiveExplorerConfig{.mode = ExploreMode::hold, .hold = -1.0};
   EXPECT_THROW(person.validate(), std::invalid_argument);
 }
 
@@ -95,6 +95,7 @@ TEST(LivePerson, RefusesALearnerWithoutLearnAndABadPerson) {
 // explores once per run, so it learns other points than exploring at every step.
 TEST(LivePerson, TheExploreModeIsTheLoops) {
   LivePersonConfig every, held;
+  every.explore = LiveExplorerConfig{};
   held.explore = {.mode = ExploreMode::hold, .hold = 1e6};
   std::size_t differ = 0;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {

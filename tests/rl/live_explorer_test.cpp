@@ -1,5 +1,8 @@
 #include "fido/live_explorer.h"
 
+#include "fido/control_system.h"
+#include "fido/kernel_q_learner.h"
+
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -97,6 +100,25 @@ TEST(LiveExplorer, BadInputThrowsAndChangesNothing) {
   EXPECT_EQ(l.chosen, 1);
   act_at(e, 1.1, 0.0, l);  // still held from 1.0 s: greedy
   EXPECT_EQ(l.chosen, 1);
+}
+
+// The measured default: offset over the window's length for Fido's learner, every otherwise.
+TEST(LiveExplorer, DefaultIsOffsetForControlSystemAndEveryOtherwise) {
+  ControlSystemConfig c;
+  c.state_dims = 1;
+  c.action_min = {0.0};
+  c.action_max = {1.0};
+  KernelQLearnerConfig k;
+  k.state_dims = 1;
+  k.action_min = {0.0};
+  k.action_max = {1.0};
+  const DelayedCreditConfig credit{.window_min = 0.3, .window_max = 1.0};
+  const LiveExplorerConfig fido = default_live_explorer(ControlSystem(c), credit);
+  EXPECT_EQ(fido.mode, ExploreMode::offset);
+  EXPECT_DOUBLE_EQ(fido.hold, 0.7);
+  EXPECT_EQ(default_live_explorer(KernelQLearner(k), credit).mode, ExploreMode::every);
+  FakeLearner other;
+  EXPECT_EQ(default_live_explorer(other, credit).mode, ExploreMode::every);
 }
 
 }  // namespace

@@ -26,7 +26,8 @@ struct LivePersonConfig {
   double delay_min = 0.3;        // seconds between the rated action and its reward, >= 0
   double delay_max = 0.9;        // > delay_min
   DelayedCreditConfig credit;    // the learner's side: window and rule
-  LiveExplorerConfig explore;    // how the learner explores (fido::LiveExplorer)
+  // How the learner explores (fido::LiveExplorer); nullopt: default_live_explorer's choice.
+  std::optional<LiveExplorerConfig> explore;
   // Throws std::invalid_argument naming the bad field.
   void validate() const;
 };

@@ -67,7 +67,8 @@ struct SessionConfig {
   // kept for it. Not with autoreward (the taskmaster rewards at once: lockstep's protocol).
   DelayedCreditConfig credit;
   // Live pace: how the learner explores (fido::LiveExplorer; docs/live-training.md).
-  LiveExplorerConfig explore;
+  // nullopt: default_live_explorer's choice for the learner.
+  std::optional<LiveExplorerConfig> explore;
 
   // Throws std::invalid_argument naming the first bad field.
   void validate() const;
