@@ -12,6 +12,8 @@ cmake -S . -B build-float -DCMAKE_BUILD_TYPE=Release -DFIDO_SCALAR=float \
       -DFIDO_BUILD_BENCHMARKS=OFF -DFIDO_BUILD_EXAMPLES=OFF >/dev/null
 cmake --build build-float -j "$jobs"
 # The browser and load tests exercise the HTTP server and the page, which the scalar does not
-# touch; the default build ran them.
-ctest --test-dir build-float --output-on-failure -j "$jobs" -LE 'install|browser|load'
+# touch; the default build ran them. So do the two end-to-end robot trainings (robots_train_*):
+# `fido serve` trains the kernel learner there, which computes in double in every build, so the
+# float build would only repeat them (about 40 s each).
+ctest --test-dir build-float --output-on-failure -j "$jobs" -LE 'install|browser|load' -E '^robots_train_'
 echo "ci-float: $((SECONDS - t0)) s"
