@@ -216,17 +216,19 @@ bench::BenchConfig make_config(const BenchOptions& options, const CLI::Option& r
   return config;
 }
 
-int run_bench_command(const bench::BenchConfig& config, const BenchOptions& options,
-                      const Environment& env) {
+// Runs `run(progress)` with a progress bar on a terminal's stderr, prints `report(result)` and the
+// wall time, and returns the result: what every bench mode does around its runs.
+template <class Run, class Report>
+auto run_timed(const bench::BenchConfig& config, const Environment& env, Run run, Report report) {
   const auto start = std::chrono::steady_clock::now();
   std::optional<ProgressBar> bar;
   if (env.err_is_terminal) bar.emplace(env.err);
   const bench::ProgressCallback progress = [&bar](std::size_t done, std::size_t total) {
     if (bar) bar->update(done, total);
   };
-  bench::BenchResult result;
+  decltype(run(progress)) result;
   try {
-    result = bench::run_bench(config, progress);
+    result = run(progress);
   } catch (...) {
     if (bar) bar->finish();
     throw;
@@ -234,13 +236,20 @@ int run_bench_command(const bench::BenchConfig& config, const BenchOptions& opti
   if (bar) bar->finish();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
-  env.out << bench::report_text(result);
+  env.out << report(result);
   std::ostringstream timing;
   timing.precision(1);
   timing << std::fixed << "\nWall time " << seconds << " s on " << config.jobs << " thread"
          << (config.jobs == 1 ? "" : "s") << ".\n";
   env.out << timing.str() << std::flush;
+  return result;
+}
+
+int run_bench_command(const bench::BenchConfig& config, const BenchOptions& options,
+                      const Environment& env) {
+  const bench::BenchResult result = run_timed(
+      config, env, [&](const bench::ProgressCallback& p) { return bench::run_bench(config, p); },
+      [](const bench::BenchResult& r) { return bench::report_text(r); });
   if (!options.json_file.empty()) write_file(options.json_file, bench::bench_json(result));
   if (!options.plot_file.empty()) {
     write_file(options.plot_file, bench::learning_curves_svg(result));
@@ -253,28 +262,10 @@ int run_live_bench_command(const bench::BenchConfig& config, const BenchOptions&
   if (config.retrain) throw UsageError("--retrain: not with --person live");
   if (!options.plot_file.empty()) throw UsageError("--plot: not with --person live");
   const bench::LivePersonConfig person = make_person(options);
-  const auto start = std::chrono::steady_clock::now();
-  std::optional<ProgressBar> bar;
-  if (env.err_is_terminal) bar.emplace(env.err);
-  const bench::ProgressCallback progress = [&bar](std::size_t done, std::size_t total) {
-    if (bar) bar->update(done, total);
-  };
-  bench::LiveBenchResult result;
-  try {
-    result = bench::run_live_bench(config, person, progress);
-  } catch (...) {
-    if (bar) bar->finish();
-    throw;
-  }
-  if (bar) bar->finish();
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  env.out << bench::live_report_text(result);
-  std::ostringstream timing;
-  timing.precision(1);
-  timing << std::fixed << "\nWall time " << seconds << " s on " << config.jobs << " thread"
-         << (config.jobs == 1 ? "" : "s") << ".\n";
-  env.out << timing.str() << std::flush;
+  const bench::LiveBenchResult result = run_timed(
+      config, env,
+      [&](const bench::ProgressCallback& p) { return bench::run_live_bench(config, person, p); },
+      [](const bench::LiveBenchResult& r) { return bench::live_report_text(r); });
   if (!options.json_file.empty()) write_file(options.json_file, bench::live_bench_json(result));
   return kExitOk;
 }
