@@ -1,6 +1,6 @@
 # The `fido` program. fido_cli_lib holds everything but main(), so that tests can run the
 # command line in-process with fake tasks.
-add_library(fido_cli_lib STATIC cli.cpp progress_bar.cpp)
+add_library(fido_cli_lib STATIC cli.cpp live_options.cpp progress_bar.cpp)
 target_include_directories(fido_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fido_cli_lib PUBLIC fido::bench PRIVATE CLI11::CLI11)
 fido_set_warnings(fido_cli_lib)

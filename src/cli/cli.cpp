@@ -19,6 +19,7 @@
 #include "fido/bench/live.h"
 #include "fido/bench/report.h"
 #include "fido/version.h"
+#include "live_options.h"
 #include "progress_bar.h"
 
 namespace fido::cli {
@@ -80,23 +81,10 @@ double parse_number(std::string_view option, const std::string& text) {
 bench::LivePersonConfig make_person(const BenchOptions& options) {
   bench::LivePersonConfig person;
   person.rate = parse_number("--rate", options.rate);
-  const std::size_t comma = options.credit_window.find(',');
-  if (comma == std::string::npos) {
-    throw UsageError("--credit-window: '" + options.credit_window + "' is not MIN,MAX");
-  }
-  person.credit.window_min = parse_number("--credit-window", options.credit_window.substr(0, comma));
-  person.credit.window_max = parse_number("--credit-window", options.credit_window.substr(comma + 1));
+  parse_credit_window(options.credit_window, person.credit);
+  person.credit.rule = parse_credit_rule_option(options.credit_rule);
+  if (!options.explore.empty()) person.explore = parse_explore(options.explore);
   try {
-    person.credit.rule = parse_credit_rule(options.credit_rule);
-    if (!options.explore.empty()) {
-      const std::size_t colon = options.explore.find(':');
-      LiveExplorerConfig explore;
-      explore.mode = parse_explore_mode(options.explore.substr(0, colon));
-      if (colon != std::string::npos) {
-        explore.hold = parse_number("--explore", options.explore.substr(colon + 1));
-      }
-      person.explore = explore;
-    }
     person.validate();
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());

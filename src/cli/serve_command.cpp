@@ -20,6 +20,7 @@
 #include "fido/serve/protocol_robot.h"
 #include "fido/serve/sim_robot.h"
 #include "fido/serve/training_session.h"
+#include "live_options.h"
 #include "terminal_qr.h"
 
 namespace fido::cli {
@@ -50,30 +51,6 @@ std::string url_host(const std::string& host) {
   return host;
 }
 
-// --credit-window MIN,MAX: two numbers of seconds, 0 <= MIN < MAX.
-DelayedCreditConfig credit_window(const std::string& text) {
-  const auto comma = text.find(',');
-  DelayedCreditConfig c;
-  std::size_t used_min = 0, used_max = 0;
-  bool ok = comma != std::string::npos;
-  if (ok) {
-    try {
-      const std::string min = text.substr(0, comma), max = text.substr(comma + 1);
-      c.window_min = std::stod(min, &used_min);
-      c.window_max = std::stod(max, &used_max);
-      ok = used_min == min.size() && used_max == max.size();
-    } catch (const std::exception&) {
-      ok = false;
-    }
-  }
-  if (!ok) throw UsageError("--credit-window must be MIN,MAX in seconds (e.g. 0.2,1.0), not '" + text + "'");
-  if (!(std::isfinite(c.window_min) && std::isfinite(c.window_max) && c.window_min >= 0.0 &&
-        c.window_min < c.window_max)) {
-    throw UsageError("--credit-window needs 0 <= MIN < MAX, finite, got '" + text + "'");
-  }
-  return c;
-}
-
 // The session's options as the command line gave them. CLI11 checked each range as it parsed;
 // SessionConfig::validate() is the one check of the whole, where the session consumes it.
 serve::SessionConfig session_config(const ServeOptions& o) {
@@ -91,23 +68,9 @@ serve::SessionConfig session_config(const ServeOptions& o) {
   const auto pace = serve::parse_pace(o.pace);
   if (!pace) throw UsageError("--pace must be lockstep or live");
   c.pace = *pace;
-  c.credit = credit_window(o.credit_window);
-  if (!o.credit_rule.empty()) c.credit.rule = parse_credit_rule(o.credit_rule);
-  if (!o.explore.empty()) try {
-    const std::size_t colon = o.explore.find(':');
-    LiveExplorerConfig explore;
-    explore.mode = parse_explore_mode(o.explore.substr(0, colon));
-    if (colon != std::string::npos) {
-      std::size_t used = 0;
-      const std::string hold = o.explore.substr(colon + 1);
-      explore.hold = std::stod(hold, &used);
-      if (used != hold.size()) throw std::invalid_argument("bad hold");
-    }
-    c.explore = explore;
-  } catch (const std::exception&) {
-    throw UsageError("--explore must be every, hold, offset or repeat, with :HOLD seconds > 0 "
-                     "for the last three (e.g. offset:0.8), not '" + o.explore + "'");
-  }
+  parse_credit_window(o.credit_window, c.credit);
+  if (!o.credit_rule.empty()) c.credit.rule = parse_credit_rule_option(o.credit_rule);
+  if (!o.explore.empty()) c.explore = parse_explore(o.explore);
   if (!o.learner.empty()) {
     const auto kind = serve::parse_learner_kind(o.learner);
     if (!kind) throw UsageError("--learner must be kernel or fido");

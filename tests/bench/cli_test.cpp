@@ -72,6 +72,15 @@ TEST(Cli, BadOptionsExitTwoWithOneLineOnStderr) {
       {"bench", "--task", "nosuchtask"},
       {"bench", "--task", "copy,nosuchtask"},
       {"bench", "--task", "copy", "--json", "/nonexistent-dir-fido/x.json"},
+      // The live person's options (live_options.h).
+      {"bench", "--task", "copy", "--person", "live", "--credit-window", "1.0,0.2"},
+      {"bench", "--task", "copy", "--person", "live", "--credit-window", "0.2"},
+      {"bench", "--task", "copy", "--person", "live", "--credit-window", "0.2,x"},
+      {"bench", "--task", "copy", "--person", "live", "--credit-rule", "guess"},
+      {"bench", "--task", "copy", "--person", "live", "--explore", "wander"},
+      {"bench", "--task", "copy", "--person", "live", "--explore", "hold:0"},
+      {"bench", "--task", "copy", "--person", "live", "--explore", "offset:"},
+      {"bench", "--task", "copy", "--person", "live", "--explore", "every:0.5"},
   };
   for (const auto& args : bad) {
     std::string joined;

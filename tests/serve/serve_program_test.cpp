@@ -227,6 +227,12 @@ TEST_F(ServeProgram, BadOptionsExit2WithOneLine) {
                                              {"--robot", "mars-rover"},
                                              {"--learner", "discrete"},
                                              {"--learner", ""},
+                                             {"--pace", "fast"},
+                                             {"--credit-window", "1.0,0.2"},
+                                             {"--credit-window", "0.2;1.0"},
+                                             {"--credit-rule", "guess"},
+                                             {"--explore", "wander"},
+                                             {"--explore", "offset:-1"},
                                              {"--bogus"}}) {
     ServerProcess p(kBinary, args(bad), dir_);
     EXPECT_EQ(p.wait_for_exit(std::chrono::seconds(10)), 2) << bad[0];
