@@ -49,6 +49,10 @@ enum class CreditRule {
   responsibility,  // each learns r * rho / max(rho)
 };
 
+// The rule when none is asked for, by measurement (docs/live-training.md, "The credit rule"):
+// scaled for the kernel learner (KernelQLearner), relative for any other learner.
+CreditRule default_credit_rule(const Learner& learner);
+
 // "full", "relative", "scaled", "most_likely", "responsible", "responsibility".
 std::string_view credit_rule_name(CreditRule rule);
 // The rule named `name` (as credit_rule_name writes it). Throws std::invalid_argument otherwise.
@@ -58,7 +62,9 @@ struct DelayedCreditConfig {
   double window_min = 0.2;     // seconds: the shortest delay between an action and the reward for it
   double window_max = 1.0;     // seconds: the longest; window_min < window_max, both >= 0 and finite
   std::size_t capacity = 512;  // transitions kept at most; the oldest leaves first. In [1, 1e6]
-  CreditRule rule = CreditRule::relative;  // chosen by measurement (docs/live-training.md)
+  // relative: the measured choice for Fido's ControlSystem; default_credit_rule() gives each
+  // learner's (docs/live-training.md).
+  CreditRule rule = CreditRule::relative;
   // The rules responsible and responsibility: the standard deviation of the person's reward
   // around what the model expects, added to the model's own; finite and > 0.
   double reward_noise = 0.2;

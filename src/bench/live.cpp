@@ -61,7 +61,9 @@ std::optional<std::size_t> train_live(sim::Task& task, Learner& learner,
   const auto next_interval = [&] {
     return person.interval + rng.uniform(-person.interval_jitter, person.interval_jitter);
   };
-  DelayedCredit credit(person.credit);
+  DelayedCreditConfig credit_config = person.credit;
+  credit_config.rule = person.credit_rule ? *person.credit_rule : default_credit_rule(learner);
+  DelayedCredit credit(credit_config);
   const sim::TaskSpec spec = task.spec();
   LiveExplorer explorer(person.explore ? *person.explore : default_live_explorer(learner, person.credit),
                         spec.action_min, spec.action_max);
@@ -285,7 +287,10 @@ std::string live_report_text(const LiveBenchResult& result) {
       << p.interval << " +- " << p.interval_jitter << " s for the action taken "
       << std::setprecision(2) << p.delay_min << "-" << p.delay_max
       << " s before. Credit: window " << p.credit.window_min << "-" << p.credit.window_max
-      << " s, rule " << credit_rule_name(p.credit.rule) << "; exploring "
+      << " s, rule "
+      << (p.credit_rule ? std::string(credit_rule_name(*p.credit_rule))
+                        : std::string("by default (fido: relative, kernel: scaled)"))
+      << "; exploring "
       << (p.explore ? std::string(explore_mode_name(p.explore->mode))
                     : std::string("by default (fido: offset, kernel: every)"));
   if (p.explore && p.explore->mode != ExploreMode::every) {
@@ -340,7 +345,7 @@ std::string live_bench_json(const LiveBenchResult& result) {
   j["interval_jitter_s"] = p.interval_jitter;
   j["delay_s"] = {p.delay_min, p.delay_max};
   j["credit_window_s"] = {p.credit.window_min, p.credit.window_max};
-  j["credit_rule"] = std::string(credit_rule_name(p.credit.rule));
+  j["credit_rule"] = p.credit_rule ? std::string(credit_rule_name(*p.credit_rule)) : "default";
   j["explore"] = p.explore ? std::string(explore_mode_name(p.explore->mode)) : "default";
   j["explore_hold_s"] = p.explore ? json(p.explore->hold) : json(nullptr);
   json results = json::array();

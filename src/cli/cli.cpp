@@ -44,7 +44,7 @@ struct BenchOptions {
   std::string person = "lockstep";
   std::string rate = "10";
   std::string credit_window = "0.2,1.0";
-  std::string credit_rule = "relative";
+  std::string credit_rule;  // empty: default_credit_rule's choice per learner
   std::string explore;  // empty: default_live_explorer
 };
 
@@ -82,7 +82,7 @@ bench::LivePersonConfig make_person(const BenchOptions& options) {
   bench::LivePersonConfig person;
   person.rate = parse_number("--rate", options.rate);
   parse_credit_window(options.credit_window, person.credit);
-  person.credit.rule = parse_credit_rule_option(options.credit_rule);
+  if (!options.credit_rule.empty()) person.credit_rule = parse_credit_rule_option(options.credit_rule);
   if (!options.explore.empty()) person.explore = parse_explore(options.explore);
   try {
     person.validate();
@@ -346,11 +346,10 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
   bench_app->add_option("--credit-rule", options.credit_rule,
                         "--person live: how a transition's credit weight enters its learn(): full, "
                         "relative, scaled, most_likely, responsible or responsibility "
-                        "(include/fido/delayed_credit.h)")
+                        "(include/fido/delayed_credit.h). Default: relative for fido, scaled for kernel")
       ->check(CLI::IsMember(
           {"full", "relative", "scaled", "most_likely", "responsible", "responsibility"}))
-      ->type_name("RULE")
-      ->capture_default_str();
+      ->type_name("RULE");
   bench_app->add_option("--explore", options.explore,
                         "--person live: how the learner explores: every (choose_action at every "
                         "step), or hold, offset, repeat with one exploring choice per HOLD seconds "
@@ -439,8 +438,9 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
                         "credit window's length), every for kernel")
       ->type_name("MODE[:HOLD]");
   serve_app->add_option("--credit-rule", serve.credit_rule,
-                        "--pace live: how a reward's credit enters the learning (the default, or "
-                        "another rule of include/fido/delayed_credit.h)")
+                        "--pace live: how a transition's credit weight enters its learn(): full, "
+                        "relative, scaled, most_likely, responsible or responsibility "
+                        "(include/fido/delayed_credit.h). Default: relative for fido, scaled for kernel")
       ->check(CLI::IsMember(
           {"full", "relative", "scaled", "most_likely", "responsible", "responsibility"}))
       ->type_name("RULE");

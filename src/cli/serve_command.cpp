@@ -69,7 +69,7 @@ serve::SessionConfig session_config(const ServeOptions& o) {
   if (!pace) throw UsageError("--pace must be lockstep or live");
   c.pace = *pace;
   parse_credit_window(o.credit_window, c.credit);
-  if (!o.credit_rule.empty()) c.credit.rule = parse_credit_rule_option(o.credit_rule);
+  if (!o.credit_rule.empty()) c.credit_rule = parse_credit_rule_option(o.credit_rule);
   if (!o.explore.empty()) c.explore = parse_explore(o.explore);
   if (!o.learner.empty()) {
     const auto kind = serve::parse_learner_kind(o.learner);

@@ -28,6 +28,10 @@ void check_finite(std::span<const double> values, const char* what) {
 
 }  // namespace
 
+CreditRule default_credit_rule(const Learner& learner) {
+  return dynamic_cast<const KernelQLearner*>(&learner) != nullptr ? CreditRule::scaled : CreditRule::relative;
+}
+
 std::string_view credit_rule_name(CreditRule rule) {
   switch (rule) {
     case CreditRule::full: return "full";

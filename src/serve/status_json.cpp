@@ -68,6 +68,7 @@ json status_to_json(const SessionStatus& s) {
       {"rate_hz", s.rate_hz},
       {"pace", std::string(to_string(s.pace))},
       {"credit_window", json::array({s.credit_window_min, s.credit_window_max})},
+      {"credit_rule", s.credit_rule},
       {"last_credited", optional_to_json(s.last_credited)},
       {"credited_actions", s.credited_actions},
       {"credited_delays", s.credited_delays},

@@ -74,8 +74,15 @@ struct TrainingSession::State {
       : config(std::move(c)),
         robot(std::move(r)),
         learner(open_learner()),
-        credit(config.credit),
+        credit(credit_config()),
         epoch(std::chrono::steady_clock::now()) {}
+
+  // The live pace's credit, its rule the one asked for or the learner's default.
+  DelayedCreditConfig credit_config() const {
+    DelayedCreditConfig c = config.credit;
+    c.rule = config.credit_rule ? *config.credit_rule : default_credit_rule(*learner);
+    return c;
+  }
 
   // Seconds since the session started: DelayedCredit's clock.
   double now_s() const {
@@ -363,6 +370,7 @@ struct TrainingSession::State {
     } catch (const std::exception& e) {
       throw CommandRefused(e.what());
     }
+    credit = DelayedCredit(credit_config());  // the model may be of the other kind, with its own rule
     forget_rewarded_action();
     actions_since_reward = 0;
   }
@@ -453,6 +461,7 @@ struct TrainingSession::State {
     s.pace = config.pace;
     s.credit_window_min = config.credit.window_min;
     s.credit_window_max = config.credit.window_max;
+    s.credit_rule = std::string(credit_rule_name(credit.config().rule));
     s.last_credited = last_credited;
     s.credited_actions = credited_actions;
     s.credited_delays = credited_delays;

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <memory>
 #include <stdexcept>
+#include <vector>
 
 #include "bench/fake_tasks.h"
 #include "fido/bench/learners.h"
@@ -71,7 +72,7 @@ TEST(LivePerson, ReportsRewardsSecondsAndLockstepBeside) {
   }
   const std::string json = live_bench_json(result);
   for (const char* field : {"\"median_rewards\"", "\"median_seconds\"",
-                            "\"lockstep_median_rewards\"", "\"credit_rule\": \"relative\""}) {
+                            "\"lockstep_median_rewards\"", "\"credit_rule\": \"default\""}) {
     EXPECT_NE(json.find(field), std::string::npos) << field;
   }
 }
@@ -109,6 +110,35 @@ TEST(LivePerson, TheExploreModeIsTheLoops) {
     for (double v : {0.1, 0.3, 0.5, 0.7, 0.9}) differ += la->best_action({v}) != lb->best_action({v});
   }
   EXPECT_GE(differ, 1u);
+}
+
+// With no rule asked for, each learner runs with default_credit_rule's: the same run as with
+// that rule named, and another than with the other rule.
+TEST(LivePerson, EachLearnerHasItsDefaultCreditRule) {
+  for (const LearnerKind kind : {LearnerKind::kernel, LearnerKind::fido}) {
+    testing::CopyTask probe;
+    const CreditRule mine = default_credit_rule(*make_learner({kind}, probe.spec(), 1));
+    const CreditRule other = mine == CreditRule::scaled ? CreditRule::relative : CreditRule::scaled;
+    LivePersonConfig unset, named, wrong;
+    named.credit_rule = mine;
+    wrong.credit_rule = other;
+    std::size_t same = 0, differ = 0, probes = 0;
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      std::vector<std::unique_ptr<Learner>> learners;
+      for (const LivePersonConfig* person : {&unset, &named, &wrong}) {
+        testing::CopyTask task;
+        learners.push_back(make_learner({kind}, task.spec(), seed));
+        (void)run_live(task, *learners.back(), *person, 15, seed);
+      }
+      for (double v : {0.1, 0.3, 0.5, 0.7, 0.9}) {
+        ++probes;
+        same += learners[0]->best_action({v}) == learners[1]->best_action({v});
+        differ += learners[0]->best_action({v}) != learners[2]->best_action({v});
+      }
+    }
+    EXPECT_EQ(same, probes) << credit_rule_name(mine);
+    EXPECT_GE(differ, 1u) << credit_rule_name(mine);
+  }
 }
 
 }  // namespace

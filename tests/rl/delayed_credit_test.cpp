@@ -418,6 +418,9 @@ TEST(DelayedCredit, CreditsBothContinuousLearners) {
   EXPECT_EQ(kernel.stats().rewards, 9u);
   EXPECT_EQ(credit.reward(2.05, 1.0, fido), 9u);
   EXPECT_EQ(fido.stats().rewards, 9u);
+  // Each learner's measured rule (docs/live-training.md).
+  EXPECT_EQ(default_credit_rule(kernel), CreditRule::scaled);
+  EXPECT_EQ(default_credit_rule(fido), CreditRule::relative);
 }
 
 }  // namespace

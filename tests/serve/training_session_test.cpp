@@ -12,7 +12,9 @@
 #include <iterator>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "fido/control_system.h"
@@ -760,6 +762,22 @@ TEST(TrainingSessionLive, TheRobotKeepsActingWithoutWaitingForARewardAndARewardR
   EXPECT_EQ(after.pace, Pace::live);
   EXPECT_EQ(after.credit_window_min, 0.05);
   EXPECT_EQ(after.credit_window_max, 0.25);
+  EXPECT_EQ(after.credit_rule, "scaled");  // the kernel learner's default rule
+}
+
+TEST(TrainingSessionLive, TheCreditRuleIsTheOneAskedForOrTheLearnersDefault) {
+  for (const auto& [kind, rule, expected] :
+       std::vector<std::tuple<LearnerKind, std::optional<CreditRule>, std::string>>{
+           {LearnerKind::kernel, std::nullopt, "scaled"},
+           {LearnerKind::fido, std::nullopt, "relative"},
+           {LearnerKind::kernel, CreditRule::most_likely, "most_likely"}}) {
+    RobotLog log;
+    SessionConfig c = live();
+    c.learner = kind;
+    c.credit_rule = rule;
+    TrainingSession session(std::make_unique<ScriptedRobot>(log), c);
+    EXPECT_EQ(session.status().credit_rule, expected);
+  }
 }
 
 TEST(TrainingSessionLive, ARewardRightAfterTrainingStartsReachesNothingAndLearnsNothing) {

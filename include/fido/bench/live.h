@@ -25,7 +25,10 @@ struct LivePersonConfig {
   double interval_jitter = 0.3;  // ± seconds, uniform; in [0, interval)
   double delay_min = 0.3;        // seconds between the rated action and its reward, >= 0
   double delay_max = 0.9;        // > delay_min
-  DelayedCreditConfig credit;    // the learner's side: window and rule
+  DelayedCreditConfig credit;    // the learner's side: the window (its rule: credit_rule below)
+  // The credit rule; nullopt: default_credit_rule's choice for the learner. It sets credit.rule
+  // for each run.
+  std::optional<CreditRule> credit_rule;
   // How the learner explores (fido::LiveExplorer); nullopt: default_live_explorer's choice.
   std::optional<LiveExplorerConfig> explore;
   // Throws std::invalid_argument naming the bad field.

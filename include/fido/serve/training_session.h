@@ -66,6 +66,9 @@ struct SessionConfig {
   // Live pace: the window of delays a reward is credited over (seconds) and how many steps are
   // kept for it. Not with autoreward (the taskmaster rewards at once: lockstep's protocol).
   DelayedCreditConfig credit;
+  // Live pace: the credit rule; nullopt: default_credit_rule's choice for the learner (and for a
+  // model of the other kind that /api/load brings). Either replaces credit.rule.
+  std::optional<CreditRule> credit_rule;
   // Live pace: how the learner explores (fido::LiveExplorer; docs/live-training.md).
   // nullopt: default_live_explorer's choice for the learner.
   std::optional<LiveExplorerConfig> explore;
@@ -112,6 +115,7 @@ struct SessionStatus {
   double rate_hz = 0.0;
   Pace pace = Pace::lockstep;
   double credit_window_min = 0.0, credit_window_max = 0.0;  // seconds; the live pace's window
+  std::string credit_rule;  // the live pace's credit rule (credit_rule_name)
   // Live pace, the last reward: how many steps it reached (nullopt before the first), their action
   // numbers (`actions` counts from 1: the first action is 1) and how long before the reward each
   // was taken (seconds), oldest first.
