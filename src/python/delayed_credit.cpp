@@ -101,6 +101,20 @@ std::size_t reward_with(PyCredit& self, double time, double reward, py::object l
 }  // namespace
 
 void bind_delayed_credit(py::module_& m) {
+  m.def(
+      "default_credit_rule",
+      [](py::object learner) -> std::string {
+        if (py::isinstance<Held<KernelQLearner>>(learner)) {
+          return std::string(credit_rule_name(default_credit_rule(learner.cast<Held<KernelQLearner>&>().value)));
+        }
+        if (py::isinstance<Held<ControlSystem>>(learner)) {
+          return std::string(credit_rule_name(default_credit_rule(learner.cast<Held<ControlSystem>&>().value)));
+        }
+        throw py::type_error("default_credit_rule: learner must be a ControlSystem or a KernelQLearner");
+      },
+      py::arg("learner"),
+      "The credit rule measured best for this learner at the live pace (docs/live-training.md): "
+      "pass it as DelayedCredit(rule=...).");
   py::class_<PyCredit> cls(m, "DelayedCredit", kDoc);
   set_public_module(cls, "fido");
   cls.def(py::init([](double window_min, double window_max, std::size_t capacity,

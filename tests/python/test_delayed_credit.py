@@ -39,6 +39,16 @@ def test_credits_a_control_system_and_a_callable():
     assert credit.config == {"window_min": 0.1, "window_max": 0.5, "capacity": 512, "rule": "most_likely"}
 
 
+def test_each_learner_has_its_default_rule():
+    kernel = fido.KernelQLearner(state_dims=1, action_min=[0.0], action_max=[1.0], seed=3)
+    control = fido.ControlSystem(state_dims=1, action_min=[0.0], action_max=[1.0], seed=3)
+    assert fido.default_credit_rule(kernel) == "scaled"
+    assert fido.default_credit_rule(control) == "relative"
+    assert fido.DelayedCredit(rule=fido.default_credit_rule(kernel)).config["rule"] == "scaled"
+    with pytest.raises(TypeError):
+        fido.default_credit_rule(lambda s, a, r, n: None)
+
+
 @pytest.mark.parametrize("keywords", [
     dict(window_min=1.0, window_max=1.0),
     dict(window_min=-0.1),

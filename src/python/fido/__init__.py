@@ -29,6 +29,7 @@ from ._fido import (
     ModelError,
     __version__,
     action_grid,
+    default_credit_rule,
     learner_from_bytes,
     load_learner,
 )
@@ -44,6 +45,7 @@ __all__ = [
     "ModelError",
     "__version__",
     "action_grid",
+    "default_credit_rule",
     "learner_from_bytes",
     "load_learner",
     "sim",
