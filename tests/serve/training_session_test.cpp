@@ -550,6 +550,7 @@ TEST(TrainingSessionLearner, LoadSwitchesToTheKindInTheFile) {
   RobotLog log;
   TrainingSession session(std::make_unique<ScriptedRobot>(log), saving_to(model, 0));
   ASSERT_EQ(session.status().learner, LearnerKind::kernel);
+  EXPECT_EQ(session.status().credit_rule, "scaled");
   ControlSystemConfig fido;
   fido.state_dims = 2;
   fido.action_min = {-1.0};
@@ -557,6 +558,7 @@ TEST(TrainingSessionLearner, LoadSwitchesToTheKindInTheFile) {
   ControlSystem(fido).save(model);
   const SessionStatus loaded = session.load();
   EXPECT_EQ(loaded.learner, LearnerKind::fido);
+  EXPECT_EQ(loaded.credit_rule, "relative");  // the rule follows the learner (none was asked for)
   EXPECT_FALSE(loaded.waiting_for_reward);
   // A reward applies to an action taken after the load.
   ASSERT_TRUE(eventually([&] { return session.status().waiting_for_reward; }));
