@@ -62,7 +62,7 @@ std::optional<std::size_t> train_live(sim::Task& task, Learner& learner,
     return person.interval + rng.uniform(-person.interval_jitter, person.interval_jitter);
   };
   DelayedCreditConfig credit_config = person.credit;
-  credit_config.rule = person.credit_rule ? *person.credit_rule : default_credit_rule(learner);
+  credit_config.rule = person.credit_rule.value_or(default_credit_rule(learner));
   DelayedCredit credit(credit_config);
   const sim::TaskSpec spec = task.spec();
   LiveExplorer explorer(person.explore ? *person.explore : default_live_explorer(learner, person.credit),

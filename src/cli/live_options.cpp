@@ -38,9 +38,8 @@ void parse_credit_window(const std::string& text, DelayedCreditConfig& credit) {
 CreditRule parse_credit_rule_option(const std::string& text) {
   try {
     return parse_credit_rule(text);
-  } catch (const std::invalid_argument&) {
-    throw UsageError("--credit-rule must be full, relative, scaled, most_likely, responsible or "
-                     "responsibility, not '" + text + "'");
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--credit-rule: ") + e.what());
   }
 }
 

@@ -104,13 +104,10 @@ void bind_delayed_credit(py::module_& m) {
   m.def(
       "default_credit_rule",
       [](py::object learner) -> std::string {
-        if (py::isinstance<Held<KernelQLearner>>(learner)) {
-          return std::string(credit_rule_name(default_credit_rule(learner.cast<Held<KernelQLearner>&>().value)));
+        if (!py::isinstance<HeldLearner>(learner)) {
+          throw py::type_error("default_credit_rule: learner must be a fido learner");
         }
-        if (py::isinstance<Held<ControlSystem>>(learner)) {
-          return std::string(credit_rule_name(default_credit_rule(learner.cast<Held<ControlSystem>&>().value)));
-        }
-        throw py::type_error("default_credit_rule: learner must be a ControlSystem or a KernelQLearner");
+        return std::string(credit_rule_name(default_credit_rule(learner.cast<HeldLearner&>().learner())));
       },
       py::arg("learner"),
       "The credit rule measured best for this learner at the live pace (docs/live-training.md): "

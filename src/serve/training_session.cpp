@@ -80,7 +80,7 @@ struct TrainingSession::State {
   // The live pace's credit, its rule the one asked for or the learner's default.
   DelayedCreditConfig credit_config() const {
     DelayedCreditConfig c = config.credit;
-    c.rule = config.credit_rule ? *config.credit_rule : default_credit_rule(*learner);
+    c.rule = config.credit_rule.value_or(default_credit_rule(*learner));
     return c;
   }
 
