@@ -287,7 +287,9 @@ TYPED_TEST(LearnerContract, AFreshLearnerHasNoHistory) {
   EXPECT_EQ(s.replay_size, 0u);
   EXPECT_EQ(s.architecture_changes, 0u);
   EXPECT_GT(s.temperature, 0.0);
-  if (LearnerTraits<TypeParam>::kHasNetwork) EXPECT_GT(s.hidden_neurons, 0u);
+  if (LearnerTraits<TypeParam>::kHasNetwork) {
+    EXPECT_GT(s.hidden_neurons, 0u);
+  }
   EXPECT_TRUE(std::isfinite(s.uncertainty) && s.uncertainty >= 0.0) << s.uncertainty;
 }
 
@@ -303,7 +305,9 @@ TYPED_TEST(LearnerContract, CountsRewardsAndFillsReplayToCapacity) {
     ASSERT_EQ(s.rewards, i);
     ASSERT_EQ(s.replay_size, std::min<std::size_t>(i, 16));
     ASSERT_GT(s.temperature, 0.0);
-    if (LearnerTraits<TypeParam>::kHasNetwork) ASSERT_GT(s.hidden_neurons, 0u);
+    if (LearnerTraits<TypeParam>::kHasNetwork) {
+      ASSERT_GT(s.hidden_neurons, 0u);
+    }
     ASSERT_TRUE(std::isfinite(s.uncertainty) && s.uncertainty >= 0.0) << s.uncertainty;
   }
   // A rejected reward() is not counted.
