@@ -205,7 +205,11 @@
     const live = st.pace === 'live';
     const win = Array.isArray(st.credit_window) ? st.credit_window : [];
     $('live').hidden = !live;
-    if (live) $('live').textContent = 'live · credit ' + num(win[0]) + '–' + num(win[1]) + ' s';
+    if (live) {
+      // The rule that shares a reward among those actions (docs/live-training.md, "The credit rule").
+      const rule = typeof st.credit_rule === 'string' ? ', ' + st.credit_rule : '';
+      $('live').textContent = 'live · credit ' + num(win[0]) + '–' + num(win[1]) + ' s' + rule;
+    }
     $('timeline').hidden = !live;
     if (!live) return;
     const key = creditKey(st);

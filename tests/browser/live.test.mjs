@@ -35,7 +35,8 @@ test('the live pace: the page says so, and the robot keeps acting without waitin
   assert.equal(st0.pace, 'live');
   assert.deepEqual(st0.credit_window, [0.2, 1]);
   await page.waitForSelector('#live', { state: 'visible', timeout: 5000 });
-  assert.match(await page.textContent('#live'), /live · credit 0\.2–1 s/);
+  assert.equal(st0.credit_rule, 'scaled', "the kernel learner's rule");
+  assert.match(await page.textContent('#live'), /live · credit 0\.2–1 s, scaled/);
   await page.click('#mode-train');
   const a0 = (await statusWhere(base, 'train mode', (s) => s.mode === 'train')).actions;
   await sleep(1000);
