@@ -22,9 +22,12 @@
 // extend to every state (Q linear in the action with state-dependent slopes). Each stored
 // transition (s, a, r, s') has the fitted-Q target r + discount * max over a' of mu(s', a'),
 // refreshed round-robin as the model changes. Exploration is optimistic: the action maximising
-// mu + exploration * sigma. The hyperparameters (ls, la, c, noise, p) are chosen from their grids by
-// maximum a posteriori (marginal likelihood with a log-normal prior on ls), by hill climbing, as
-// data arrive. A change detector forgets the points from before the task changed.
+// mu + exploration * sigma. The hyperparameters (ls, la, c, noise, p, w) are chosen from their grids
+// by maximum a posteriori (marginal likelihood with a log-normal prior on ls), by hill climbing, as
+// data arrive; while the memory holds at most 32 points, la stays where it is as long as a
+// constant explains the targets as well as the model does (flat data say nothing about how fast
+// the response varies). A change detector forgets the
+// points from before the task changed.
 //
 // Every field other than state_dims, action_min, action_max and seed has one default that is the
 // same for every task. Arithmetic is in double whatever FIDO_SCALAR is (the factor of a 128-point

@@ -67,6 +67,22 @@ double log_posterior(const KernelShape& shape, const HyperparameterAxes& axes, c
   return std::isfinite(lp) ? lp : -std::numeric_limits<double>::infinity();
 }
 
+double constant_log_likelihood(const Eigen::Ref<const Eigen::VectorXd>& targets, double noise_variance) {
+  const auto n = static_cast<double>(targets.size());
+  if (targets.size() == 0) return 0;
+  const double sum = targets.sum(), squares = targets.squaredNorm();
+  const double t = std::max(0.0, (sum * sum / n - noise_variance) / n);
+  const double quadratic = (squares - t * sum * sum / (noise_variance + n * t)) / noise_variance;
+  const double log_det = n * std::log(noise_variance) + std::log1p(n * t / noise_variance);
+  return -0.5 * quadratic - 0.5 * log_det - 0.5 * n * std::log(2 * std::numbers::pi);
+}
+
+bool targets_show_variation(const TransitionModel& model) {
+  if (model.size() < 2) return false;
+  const double noise = model.hyperparameters().noise_variance + model.jitter();
+  return model.log_likelihood() > constant_log_likelihood(model.targets(), noise);
+}
+
 HyperparameterSearch::HyperparameterSearch(const KernelShape& shape, HyperparameterAxes axes,
                                            std::size_t capacity)
     : shape_(shape),
@@ -92,7 +108,7 @@ void HyperparameterSearch::abandon_sweep() {
   sweep_.points = 0;
 }
 
-void HyperparameterSearch::begin_sweep() {
+void HyperparameterSearch::begin_sweep(bool hold_action_length) {
   sweep_.candidates.clear();
   sweep_.scores.clear();
   sweep_.candidates.push_back(centre_);
@@ -106,6 +122,7 @@ void HyperparameterSearch::begin_sweep() {
       }
       continue;
     }
+    if (hold_action_length && axis == kActionLengthAxis) continue;
     if (centre_[axis] > 0) {
       GridIndex lower = centre_;
       --lower[axis];
@@ -137,11 +154,11 @@ bool HyperparameterSearch::finish_sweep() {
   return moved;
 }
 
-bool HyperparameterSearch::step(const TransitionModel& model) {
+bool HyperparameterSearch::step(const TransitionModel& model, bool hold_action_length) {
   const std::size_t n = model.size();
   if (n < 2) return false;
   if (sweep_.candidates.empty()) {
-    begin_sweep();
+    begin_sweep(hold_action_length);
     if (sweep_.candidates.size() == 1) {  // every axis has one value: nothing to search
       sweep_.candidates.clear();
       return false;

@@ -4,6 +4,17 @@
 // plus a log-normal prior on the state length-scale, ln p(ls) = -(ln ls - ln median)^2 / (2 w^2)
 // (without it, the likelihood picks badly while the states of one trial barely move).
 //
+// While the data do not show that the response varies at all, they say nothing about how fast it
+// varies, and the marginal likelihood then favours the longest action length-scale for the
+// plainest of reasons: a flat response fits flat data. On a task whose first rewards are all -1
+// (every corner of the box), that choice spreads those -1s over the untried middle of the box, so
+// that optimism goes on trying corners. So while the memory holds at most kFullSweepPoints
+// points, the learner's sweeps leave the action length-scale where it is as long as a constant
+// explains the targets at least as well as the model in use (targets_show_variation() below).
+// The state length-scale has its prior for the same reason. (Without the limit on points, live
+// training's credit, which shrinks each reward about eightfold, made informative targets look
+// flat against the absolute noise grid: docs/algorithm.md.)
+//
 // The search climbs the grid: a sweep scores the current point and its neighbours (one step along
 // each axis) and moves to the best. While the memory holds at most kFullSweepPoints points a
 // whole sweep runs in one reward; beyond, one candidate is scored per reward on a snapshot of the
@@ -27,6 +38,7 @@ inline constexpr std::size_t kAxes = 6;
 // The last axis is the kernel's structure, not a smooth scale: whether a response over the action
 // is shared by every state. Each sweep scores all its values, so that the search can jump to the
 // structure the data favour instead of climbing to it one step per sweep.
+inline constexpr std::size_t kActionLengthAxis = 1;
 inline constexpr std::size_t kFirstStructureAxis = 5;
 inline constexpr std::size_t kStructureAxes = 1;
 inline constexpr bool is_structure_axis(std::size_t axis) { return axis >= kFirstStructureAxis; }
@@ -58,6 +70,18 @@ double log_posterior(const KernelShape& shape, const HyperparameterAxes& axes, c
                      const Eigen::Ref<const Eigen::VectorXd>& targets, Eigen::MatrixXd& gram,
                      Eigen::VectorXd& scratch);
 
+// ln p(y) for the model that ignores the inputs: y ~ N(0, t 1 1^T + noise I), one unknown
+// constant of prior variance t on top of the noise, at the t that maximises it,
+// t = max(0, ((sum y)^2 / n - noise) / n). By the matrix determinant lemma and Sherman-Morrison:
+//   ln p = -1/2 (y.y - t (sum y)^2 / (noise + n t)) / noise - 1/2 (n ln noise + ln(1 + n t / noise))
+//          - n/2 ln 2 pi.
+// 0 for no targets.
+double constant_log_likelihood(const Eigen::Ref<const Eigen::VectorXd>& targets, double noise_variance);
+
+// True when the model explains its targets better than a constant does at the same noise
+// (TransitionModel::log_likelihood() > constant_log_likelihood()); false for fewer than 2 points.
+bool targets_show_variation(const TransitionModel& model);
+
 class HyperparameterSearch {
  public:
   HyperparameterSearch(const KernelShape& shape, HyperparameterAxes axes, std::size_t capacity);
@@ -67,8 +91,9 @@ class HyperparameterSearch {
   Hyperparameters current() const { return axes_.at(centre_); }
 
   // One step of the search on the model's data; true when the centre moved (the caller then sets
-  // the model's hyperparameters to current()).
-  bool step(const TransitionModel& model);
+  // the model's hyperparameters to current()). hold_action_length: a sweep that begins at this
+  // step does not try the action length-scale's neighbours (a sweep in progress goes on as begun).
+  bool step(const TransitionModel& model, bool hold_action_length = false);
   void reset();
   // Drops the sweep in progress (its snapshot no longer describes the memory).
   void abandon_sweep();
@@ -87,7 +112,7 @@ class HyperparameterSearch {
                const Eigen::MatrixXd& inputs, const Eigen::VectorXd& targets);
 
  private:
-  void begin_sweep();
+  void begin_sweep(bool hold_action_length);
   // Moves to the best candidate scored; true when that is not the centre.
   bool finish_sweep();
   double score(const GridIndex& index, const Eigen::Ref<const Eigen::MatrixXd>& inputs,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "fido/assert.h"
 
@@ -107,6 +108,13 @@ void TransitionModel::update_alpha() {
   const auto n = static_cast<Index>(size_);
   alpha_.head(n) = targets_.head(n);
   factor_.solve(alpha_.head(n));
+}
+
+double TransitionModel::log_likelihood() const {
+  const auto n = static_cast<Index>(size_);
+  if (n == 0) return 0;
+  return -0.5 * targets_.head(n).dot(alpha_.head(n)) - 0.5 * factor_.log_determinant() -
+         0.5 * static_cast<double>(n) * std::log(2 * std::numbers::pi);
 }
 
 double TransitionModel::mean(const double* x) const {

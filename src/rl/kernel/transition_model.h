@@ -58,6 +58,9 @@ class TransitionModel {
   // alpha = A^-1 y.
   void update_alpha();
 
+  // ln p(y | current hyperparameters) = -1/2 y^T alpha - 1/2 ln det A - n/2 ln 2 pi, from the
+  // factor and alpha as they stand (after update_alpha()). 0 for an empty memory.
+  double log_likelihood() const;
   // mu(x) and sigma^2(x) at an input [s, u].
   double mean(const double* x) const;
   double variance(const double* x) const;

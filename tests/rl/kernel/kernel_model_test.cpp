@@ -285,5 +285,76 @@ TEST(HyperparameterSearch, ASweepScoresEveryValueOfTheStructureAxis) {
   EXPECT_LE(search.sweep().candidates.size(), 1 + 2 * (kAxes - kStructureAxes) + 4);
 }
 
+TEST(TransitionModel, LogLikelihoodMatchesTheDenseFormula) {
+  const TransitionModel model = filled_model(20, 20, 53);
+  Eigen::MatrixXd a(20, 20);
+  for (int i = 0; i < 20; ++i) {
+    for (int j = 0; j < 20; ++j) a(i, j) = kernel(kShape, kH, model.input(i), model.input(j));
+  }
+  a.diagonal().array() += kH.noise_variance + model.jitter();
+  const Eigen::VectorXd y = model.targets();
+  const double direct = -0.5 * y.dot(a.llt().solve(y)) - 0.5 * std::log(a.determinant()) -
+                        10 * std::log(2 * std::numbers::pi);
+  EXPECT_NEAR(model.log_likelihood(), direct, 1e-8);
+  EXPECT_EQ(TransitionModel(kShape, 4, kH).log_likelihood(), 0.0);
+}
+
+// ln N(y; 0, t 1 1^T + noise I), densely.
+double dense_constant_log_likelihood(const Eigen::VectorXd& y, double t, double noise) {
+  const auto n = y.size();
+  Eigen::MatrixXd a = Eigen::MatrixXd::Constant(n, n, t);
+  a.diagonal().array() += noise;
+  return -0.5 * y.dot(a.llt().solve(y)) - 0.5 * std::log(a.determinant()) -
+         0.5 * static_cast<double>(n) * std::log(2 * std::numbers::pi);
+}
+
+TEST(HyperparameterSearch, ConstantLogLikelihoodIsTheDenseOneAtItsBestConstantVariance) {
+  Rng rng(57);
+  for (const double offset : {0.0, 0.4, -1.0}) {
+    Eigen::VectorXd y(12);
+    for (Eigen::Index i = 0; i < y.size(); ++i) y(i) = offset + 0.2 * rng.uniform(-1, 1);
+    const double noise = 0.03;
+    const double n = 12, sum = y.sum();
+    const double t = std::max(0.0, (sum * sum / n - noise) / n);
+    const double closed = constant_log_likelihood(y, noise);
+    EXPECT_NEAR(closed, dense_constant_log_likelihood(y, t, noise), 1e-9) << "offset " << offset;
+    // t is the maximiser over the constant's prior variance.
+    for (const double other : {0.0, 0.5 * t, 2 * t + 0.01, 1.0, 10.0}) {
+      EXPECT_LE(dense_constant_log_likelihood(y, other, noise), closed + 1e-9) << "t " << other;
+    }
+  }
+  EXPECT_EQ(constant_log_likelihood(Eigen::VectorXd(0), 0.1), 0.0);
+}
+
+TEST(HyperparameterSearch, TargetsShowVariationOnlyWhenTheModelBeatsAConstant) {
+  // Targets from a smooth function of the inputs: the model explains them, a constant does not.
+  EXPECT_TRUE(targets_show_variation(filled_model(30, 30, 59)));
+  // The same inputs, every target -1 (every action punished): a constant explains them as well.
+  TransitionModel flat(kShape, 30, kH);
+  Rng rng(59);
+  for (int i = 0; i < 30; ++i) flat.add(random_point(rng, 4), -1.0, random_point(rng, 2), -1.0);
+  flat.update_alpha();
+  EXPECT_FALSE(targets_show_variation(flat));
+  TransitionModel one(kShape, 4, kH);
+  one.add(random_point(rng, 4), 0.5, random_point(rng, 2), 0.5);
+  one.update_alpha();
+  EXPECT_FALSE(targets_show_variation(one)) << "one point shows no variation";
+}
+
+TEST(HyperparameterSearch, AHeldActionLengthIsNeverACandidate) {
+  const TransitionModel model = filled_model(60, 60, 63);
+  HyperparameterSearch search(kShape, test_axes(), 60);
+  const std::size_t start = search.centre()[kActionLengthAxis];
+  for (int i = 0; i < 200; ++i) {
+    search.step(model, true);
+    for (const GridIndex& c : search.sweep().candidates) ASSERT_EQ(c[kActionLengthAxis], start);
+    ASSERT_EQ(search.centre()[kActionLengthAxis], start);
+  }
+  // Not held, the same data move it (they favour another action length-scale).
+  HyperparameterSearch free(kShape, test_axes(), 60);
+  for (int i = 0; i < 200; ++i) free.step(model, false);
+  EXPECT_NE(free.centre()[kActionLengthAxis], start);
+}
+
 }  // namespace
 }  // namespace fido::rl::kernel
