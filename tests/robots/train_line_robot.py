@@ -119,7 +119,9 @@ def greedy_run(server, steps):
             raise RuntimeError("robot fault while running: " + s["fault"])
         if s["actions"] - start >= steps:
             break
-        if s["actions"] != last:
+        # Only actions taken in run mode: a fresh session's first status has none yet (an empty
+        # "action"), and the one before `start` was chosen in the previous mode.
+        if s["actions"] != last and s["actions"] > start:
             last = s["actions"]
             samples += 1
             on += abs(s["sensors"][0]["value"]) < ON_LINE
