@@ -16,13 +16,14 @@
 //
 // The model (docs/algorithm.md, "Kernel Q-learning"): Q(s, a) is a Gaussian process with zero prior
 // mean over x = (s, u), u being the action normalised to [-1, 1] per dimension, and the kernel
-//   k(x, x') = v * exp(-|s - s'|^2 / (2 ls^2) - |u - u'|^2 / (2 la^2))            (local part)
-//            + c * (P + (P - 1 + rho) * u.u'),   P = (1 + s.s')^p                  (global part)
-// The local part fits any smooth response; the global part lets a few samples of one state
-// extend to every state (Q linear in the action with state-dependent slopes). Each stored
-// transition (s, a, r, s') has the fitted-Q target r + discount * max over a' of mu(s', a'),
-// refreshed round-robin as the model changes. Exploration is optimistic: the action maximising
-// mu + exploration * sigma. The hyperparameters (ls, la, c, noise, p, w) are chosen from their grids
+//   k(x, x') = (v lambda * exp(-|s - s'|^2 / (2 ls^2)) + w) * exp(-|u - u'|^2 / (2 la^2))  (local)
+//            + c * (P + (P - 1 + rho) * u.u'),   P = (1 + s.s')^p                         (global)
+// The local part fits any smooth response, and w the share of it that every state has in common;
+// the global part lets a few samples of one state extend to every state (Q linear in the action
+// with state-dependent slopes). Each stored transition (s, a, r, s') has the fitted-Q target
+// r + discount * max over a' of mu(s', a'), refreshed round-robin as the model changes.
+// Exploration is optimistic: the action maximising mu + exploration * sigma. The hyperparameters
+// (ls, la, c, noise, p, w, lambda) are chosen from their grids
 // by maximum a posteriori (marginal likelihood with a log-normal prior on ls), by hill climbing, as
 // data arrive; while the memory holds at most 32 points, la stays where it is as long as a
 // constant explains the targets as well as the model does (flat data say nothing about how fast
@@ -79,6 +80,15 @@ struct KernelQLearnerConfig {
   double state_length_prior_width = 0.3;
 
   double local_variance = 1.0;      // v, >= 0 (0 switches the local part off)
+  // The local part's prior variance is v * lambda, with lambda searched on this grid (positive; the
+  // search starts at the value nearest 1) under a log-normal prior of median 1: the standard
+  // deviation of ln lambda is local_variance_prior_width (0: no prior). By default lambda is 1:
+  // lockstep rewards have the protocol's scale, [-1, 1], and searching lambda there made the line
+  // robot of examples/robots/
+  // follow the line on 96 of 200 seeds instead of 118. live_training_config() searches it
+  // (docs/algorithm.md).
+  std::vector<double> local_variance_scales = {1.0};
+  double local_variance_prior_width = 1.0;
   double pure_action_weight = 0.1;  // rho in [0, 1]: the weight of Q's state-independent slope
 
   std::size_t search_points = 32;  // action-grid points per search (>= 2^action_dims)
@@ -168,5 +178,12 @@ class KernelQLearner final : public Learner {
 // (at full memory, during a hyperparameter evaluation), with 32 bytes of allocator overhead per
 // block. Throws std::invalid_argument when the config is invalid.
 std::size_t memory_bound(const KernelQLearnerConfig& config);
+
+// `config` for live training (fido::DelayedCredit, `fido serve --pace live`): the same, with the
+// local scale lambda searched on {0.1, 0.3, 1, 3}. Under the live pace's credit a reward reaches the
+// 8-9 transitions of its window, each with about an eighth of it (the kernel learner's `scaled`
+// rule), so the size of the responses the learner sees is not the protocol's and has to come from
+// the data. 100 runs of the seven live tasks (fido bench --person live): docs/live-training.md.
+KernelQLearnerConfig live_training_config(KernelQLearnerConfig config);
 
 }  // namespace fido

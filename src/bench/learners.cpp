@@ -191,8 +191,8 @@ KernelQLearnerConfig kernel_config(const sim::TaskSpec& task, Ablation ablation,
     case Ablation::local: c.local_variance = 0; break;
     case Ablation::global: c.linear_weights = {0.0}; break;
     case Ablation::search: {
-      // The point the search starts from: the length nearest the prior's median, the lower middle
-      // of every other grid.
+      // The point the search starts from: the length nearest the prior's median, the local scale
+      // 1, the lower middle of every other grid.
       const auto middle = [](const auto& grid) { return grid[(grid.size() - 1) / 2]; };
       double nearest = c.state_length_scales.front();
       for (double l : c.state_length_scales) {
@@ -204,6 +204,7 @@ KernelQLearnerConfig kernel_config(const sim::TaskSpec& task, Ablation ablation,
       c.noise_variances = {middle(c.noise_variances)};
       c.state_degrees = {middle(c.state_degrees)};
       c.shared_action_weights = {middle(c.shared_action_weights)};
+      c.local_variance_scales = {1.0};
       break;
     }
     case Ablation::refresh: c.targets_per_reward = 0; break;
@@ -235,6 +236,13 @@ std::unique_ptr<Learner> make_learner(const LearnerSpec& spec, const sim::TaskSp
       return std::make_unique<KernelQLearner>(kernel_config(task, spec.ablation, seed));
   }
   throw std::invalid_argument("make_learner: unknown learner kind");
+}
+
+std::unique_ptr<Learner> make_live_learner(const LearnerSpec& spec, const sim::TaskSpec& task,
+                                           std::uint64_t seed) {
+  if (spec.kind != LearnerKind::kernel) return make_learner(spec, task, seed);
+  check_spec(spec);
+  return std::make_unique<KernelQLearner>(live_training_config(kernel_config(task, spec.ablation, seed)));
 }
 
 std::string discrete_settings_text() {

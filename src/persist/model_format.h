@@ -27,8 +27,9 @@ namespace fido::persist {
 // format (a new version, a default for old files, fixtures): persist/archive.h.
 // Version 1: the first release. Version 2: every payload starts with the name of the program that
 // wrote it (Provenance, learner_io.h). Version 3: the kernel learner's shared action weight
-// (KernelQLearnerConfig::shared_action_weights and its grid index).
-inline constexpr std::uint32_t kFormatVersion = 3;
+// (KernelQLearnerConfig::shared_action_weights and its grid index). Version 4: the kernel
+// learner's searched local scale (local_variance_scales, local_variance_prior_width, its index).
+inline constexpr std::uint32_t kFormatVersion = 4;
 inline constexpr std::size_t kFrameHeaderBytes = 24;  // magic, version, kind, payload size
 inline constexpr std::size_t kFrameTrailerBytes = 4;  // CRC-32
 

@@ -106,6 +106,8 @@ ConfigFields<KernelQLearnerConfig> kernel_q_learner_fields() {
       FIDO_FIELD(state_length_prior),
       FIDO_FIELD(state_length_prior_width),
       FIDO_FIELD(local_variance),
+      FIDO_FIELD(local_variance_scales),
+      FIDO_FIELD(local_variance_prior_width),
       FIDO_FIELD(pure_action_weight),
       FIDO_FIELD(search_points),
       FIDO_FIELD(exploration),

@@ -27,8 +27,9 @@ struct LearnerShape {
   std::string describe() const;
 };
 
-// A new learner of `kind` for the robot's sensors and action box, seeded with `seed`.
-std::unique_ptr<Learner> make_learner(LearnerKind kind, const RobotSpec& robot, std::uint64_t seed);
+// A new learner of `kind` for the robot's sensors and action box, seeded with `seed`; for the live
+// pace when `live` (the kernel learner's live_training_config()).
+std::unique_ptr<Learner> make_learner(LearnerKind kind, const RobotSpec& robot, std::uint64_t seed, bool live);
 
 // The name of the learner's kind as model files and the benchmark call it: "kernel", "fido" or
 // "discrete".

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -69,6 +70,13 @@ TEST(KernelQLearner, RejectsBadConfigsNamingTheField) {
   }, "local_variance");
   expect_rejected([](auto& c) { c.shared_action_weights = {-0.1}; }, "shared_action_weights[0]");
   expect_rejected([](auto& c) { c.shared_action_weights = {}; }, "shared_action_weights");
+  expect_rejected([](auto& c) { c.local_variance_scales = {}; }, "local_variance_scales");
+  expect_rejected([](auto& c) { c.local_variance_scales = {1.0, 0.0}; }, "local_variance_scales[1]");
+  expect_rejected([](auto& c) { c.local_variance_scales = {std::nan("")}; }, "local_variance_scales[0]");
+  expect_rejected([](auto& c) { c.local_variance_scales.assign(17, 1.0); }, "local_variance_scales");
+  expect_rejected([](auto& c) { c.local_variance_prior_width = -0.5; }, "local_variance_prior_width");
+  expect_rejected([](auto& c) { c.local_variance_prior_width = std::numeric_limits<double>::infinity(); },
+                  "local_variance_prior_width");
   expect_rejected([](auto& c) { c.pure_action_weight = 2; }, "pure_action_weight");
   expect_rejected([](auto& c) { c.action_min.assign(3, 0.0); c.action_max.assign(3, 1.0); c.search_points = 7; },
                   "search_points");
@@ -138,6 +146,16 @@ TEST(KernelQLearner, LearnsAStateDependentActionOverManySeeds) {
   // and these 20 give 18, the tenth fastest after 18 rewards.
   EXPECT_GE(solved, 18);
   EXPECT_LE(rewards[9], 30) << "median rewards to learn";
+}
+
+TEST(KernelQLearner, LiveTrainingConfigSearchesTheLocalScale) {
+  const KernelQLearnerConfig lockstep = small_config(3);
+  const KernelQLearnerConfig live = live_training_config(lockstep);
+  EXPECT_EQ(lockstep.local_variance_scales, std::vector<double>{1.0});
+  EXPECT_EQ(live.local_variance_scales, (std::vector<double>{0.1, 0.3, 1.0, 3.0}));
+  EXPECT_EQ(live.shared_action_weights, lockstep.shared_action_weights);
+  EXPECT_EQ(live.seed, lockstep.seed);
+  EXPECT_NO_THROW(live.validate());
 }
 
 TEST(KernelQLearner, RelearnsAfterTheTaskChangesWithForgetting) {

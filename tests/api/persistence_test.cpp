@@ -374,8 +374,8 @@ TYPED_TEST(Persistence, OurChecksumAgreesWithTheTrailer) {
   Bytes bytes = trained<TypeParam>().to_bytes();
   const std::uint32_t stored = read_u32(bytes, bytes.size() - 4);
   EXPECT_EQ(crc32_ieee(std::span<const std::uint8_t>(bytes.data(), bytes.size() - 4)), stored);
-  EXPECT_EQ(read_u32(bytes, 8), 3u) << "format version";
-  const Bytes same = with_version(bytes, 3);
+  EXPECT_EQ(read_u32(bytes, 8), 4u) << "format version";
+  const Bytes same = with_version(bytes, 4);
   EXPECT_EQ(same, bytes);
   EXPECT_NO_THROW(TypeParam::from_bytes(same));
 }
@@ -451,7 +451,7 @@ TYPED_TEST(Persistence, ConfigEditsWithAValidChecksumLoadAUsableLearnerOrNone) {
 
 TYPED_TEST(Persistence, NewerVersionIsRejected) {
   const Bytes good = trained<TypeParam>().to_bytes();
-  for (std::uint32_t v : {4u, 17u, 0xFFFFFFFFu}) {
+  for (std::uint32_t v : {5u, 17u, 0xFFFFFFFFu}) {
     const Bytes newer = with_version(good, v);
     const std::string m =
         model_error_of([&] { TypeParam::from_bytes(newer); }, "version " + std::to_string(v));
@@ -461,7 +461,7 @@ TYPED_TEST(Persistence, NewerVersionIsRejected) {
   }
   TempDir dir;
   const fs::path file = dir / "from_the_future.fido";
-  write_file(file, with_version(good, 4));
+  write_file(file, with_version(good, 5));
   const std::string m = model_error_of([&] { TypeParam::load(file); }, "newer file");
   EXPECT_TRUE(m.starts_with(file.string())) << m;
   EXPECT_TRUE(contains(m, "newer")) << m;

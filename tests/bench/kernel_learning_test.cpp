@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "fido/bench/live.h"
 #include "fido/bench/run.h"
 #include "fido/kernel_q_learner.h"
 #include "fido/sim/task.h"
@@ -60,5 +61,32 @@ TEST(KernelLearning, NoisyLine) { expect_learns("noisy-line", 38, 80); }
 // (drive-straight); without the term (shared_action_weights {0}) 40/40 at 94 and 33/40 at 133.
 TEST(KernelLearning, StayStill) { expect_learns("stay-still", 39, 45); }
 TEST(KernelLearning, DriveStraight) { expect_learns("drive-straight", 37, 80); }
+
+// Live training (the simulated late person, fido bench --person live) on line: the live config's
+// searched local scale (live_training_config) against the lockstep config's fixed one, on the same
+// 20 seeds. Measured on seeds 1-20: medians 57 against 73 rewards (ping-pong: 35 against 50; flash
+// on seeds 1-30 ties at 43, though at 100 runs it is 35 against 51).
+TEST(KernelLearning, LiveLineWithTheLiveConfig) {
+  const auto median_rewards = [](bool live) {
+    std::vector<std::size_t> rewards;
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+      auto task = fido::sim::make_task("line");
+      fido::KernelQLearnerConfig c;
+      c.state_dims = task->spec().state_dims;
+      c.action_min = task->spec().action_min;
+      c.action_max = task->spec().action_max;
+      c.seed = seed;
+      fido::KernelQLearner learner(live ? fido::live_training_config(c) : c);
+      const auto run = fido::bench::run_live(*task, learner, fido::bench::LivePersonConfig{}, 300, seed);
+      rewards.push_back(run.rewards.value_or(301));
+    }
+    std::sort(rewards.begin(), rewards.end());
+    return rewards[(rewards.size() - 1) / 2];
+  };
+  const std::size_t fixed = median_rewards(false), searched = median_rewards(true);
+  std::printf("live line, 20 seeds: median %zu rewards (live config) against %zu (fixed scale)\n", searched,
+              fixed);
+  EXPECT_LT(searched, fixed);
+}
 
 }  // namespace

@@ -11,6 +11,8 @@
 
 #include "bench/fake_tasks.h"
 #include "fido/bench/learners.h"
+#include "fido/control_system.h"
+#include "fido/kernel_q_learner.h"
 
 namespace fido::bench {
 namespace {
@@ -116,6 +118,17 @@ TEST(LivePerson, TheExploreModeIsTheLoops) {
 
 // With no rule asked for, each learner runs with default_credit_rule's: the same run as with
 // that rule named, and another than with the other rule.
+TEST(LivePerson, TheLiveBenchTrainsTheKernelLearnerWithItsLiveConfig) {
+  const testing::CopyTask probe;
+  const auto live = make_live_learner({LearnerKind::kernel}, probe.spec(), 4);
+  const auto* kernel = dynamic_cast<const KernelQLearner*>(live.get());
+  ASSERT_NE(kernel, nullptr);
+  EXPECT_EQ(kernel->config().local_variance_scales, live_training_config(kernel_config(probe.spec(), Ablation::none, 4)).local_variance_scales);
+  EXPECT_EQ(kernel->config().local_variance_scales.size(), 4u);
+  EXPECT_NE(dynamic_cast<const ControlSystem*>(make_live_learner({LearnerKind::fido}, probe.spec(), 4).get()), nullptr);
+  EXPECT_THROW(make_live_learner({LearnerKind::kernel, Ablation::replay}, probe.spec(), 4), std::invalid_argument);
+}
+
 TEST(LivePerson, EachLearnerHasItsDefaultCreditRule) {
   for (const LearnerKind kind : {LearnerKind::kernel, LearnerKind::fido}) {
     testing::CopyTask probe;

@@ -192,61 +192,30 @@ void kernel_q_learner_fixtures(const fs::path& dir) {
     train(l, c.state_dims, 300 + c.seed, rewards, pending);
     write_fixture(dir, "kernel_q_learner", shape, l, c.state_dims, pending);
   };
-  // The shapes of version 2 train as they did there: with the exploration weight of 1 they were
-  // made with and without the shared action term (version 3), which is what their version-2 files
-  // load with, so that each loads and saves again as its version-3 twin.
-  // A trained shape of version 2 cannot be trained again bit for bit: aec77c3 reordered the
-  // forward solve's arithmetic, which moves last bits and with them later choices. Its twin is the
-  // version-2 file as this build loads and saves it, so that the twin still catches a later change
-  // to how version-2 files are read. (The configs below say what those files were made with.)
-  const auto resave_version_2 = [&](const std::string& shape, std::size_t state_dims, bool pending) {
-    const fido::KernelQLearner l = fido::KernelQLearner::load(dir / ("kernel_q_learner_v2_" + shape + ".fido"));
+  // The shapes of earlier versions: each one's twin is its version-3 file as this build loads and
+  // saves it (version-3 files load with the local scale fixed at 1, version-2 files also without
+  // the shared action term, and behave as they did). Training them again would not do: a trained
+  // shape of version 2 cannot be trained bit for bit since aec77c3 reordered the forward solve's
+  // arithmetic, and the version-3 shapes were trained with the grids of their day. Loading and
+  // saving keeps the twin a check on how the older files are read.
+  const auto resave_version_3 = [&](const std::string& shape, std::size_t state_dims, bool pending) {
+    const fido::KernelQLearner l = fido::KernelQLearner::load(dir / ("kernel_q_learner_v3_" + shape + ".fido"));
     write_fixture(dir, "kernel_q_learner", shape, l, state_dims, pending);
   };
-  fido::KernelQLearnerConfig flash;
-  flash.state_dims = 1;
-  flash.action_min = {0.0};
-  flash.action_max = {1.0};
-  flash.seed = 7;
-  flash.shared_action_weights = {0.0};
-  flash.exploration = 1.0;
-  make("1x1_fresh", flash, 0, false);
+  resave_version_3("1x1_fresh", 1, false);
+  resave_version_3("2x2_trained_pending", 2, true);
+  resave_version_3("3x1_grids_noforgetting", 3, false);
+  resave_version_3("2x2_shared", 2, false);
 
-  // A memory of 40 after 70 rewards: points have left the factor, and a hyperparameter sweep is
-  // on a snapshot (one candidate per reward past 32 points); an action pending.
-  fido::KernelQLearnerConfig drive;
-  drive.state_dims = 2;
-  drive.action_min = {-1.0, 0.0};
-  drive.action_max = {1.0, 5.0};
-  drive.seed = 5;
-  drive.memory_capacity = 40;
-  drive.shared_action_weights = {0.0};
-  drive.exploration = 1.0;
-  resave_version_2("2x2_trained_pending", drive.state_dims, true);
-
-  // Three sensors, one output, other grids and no forgetting.
-  fido::KernelQLearnerConfig other;
-  other.state_dims = 3;
-  other.action_min = {-2.0};
-  other.action_max = {2.0};
-  other.seed = 11;
-  other.memory_capacity = 24;
-  other.state_length_scales = {0.5, 1.0};
-  other.state_degrees = {1, 2};
-  other.change_window = 0;
-  other.shared_action_weights = {0.0};
-  other.exploration = 1.0;
-  resave_version_2("3x1_grids_noforgetting", other.state_dims, false);
-
-  // Since version 3: the default grids, the shared action weight searched with the rest; a sweep
-  // in progress on a snapshot.
-  fido::KernelQLearnerConfig shared;
-  shared.state_dims = 2;
-  shared.action_min = {-1.0, -1.0};
-  shared.action_max = {1.0, 1.0};
-  shared.seed = 13;
-  shared.memory_capacity = 40;
-  make("2x2_shared", shared, 60, false);
+  // Since version 4: the live pace's grids (live_training_config), the local scale searched with
+  // the rest; a sweep in progress on a snapshot, an action pending.
+  fido::KernelQLearnerConfig local;
+  local.state_dims = 2;
+  local.action_min = {-1.0, -1.0};
+  local.action_max = {1.0, 1.0};
+  local.seed = 17;
+  local.memory_capacity = 40;
+  make("2x2_local_scale", fido::live_training_config(local), 60, true);
 }
 
 }  // namespace

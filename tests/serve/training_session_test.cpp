@@ -782,6 +782,24 @@ TEST(TrainingSessionLive, TheCreditRuleIsTheOneAskedForOrTheLearnersDefault) {
   }
 }
 
+TEST(TrainingSessionLive, ANewKernelModelSearchesTheLocalScaleOnlyInLivePace) {
+  // live_training_config() for a new kernel learner in live pace; the lockstep config otherwise.
+  for (const Pace pace : {Pace::live, Pace::lockstep}) {
+    TempDir dir;
+    RobotLog log;
+    SessionConfig c = pace == Pace::live ? live() : fast();
+    c.model = dir / "model.fido";
+    {
+      TrainingSession session(std::make_unique<ScriptedRobot>(log), c);
+      session.save();
+    }
+    const KernelQLearner saved = KernelQLearner::load(*c.model);
+    const std::vector<double> expected =
+        pace == Pace::live ? std::vector<double>{0.1, 0.3, 1.0, 3.0} : std::vector<double>{1.0};
+    EXPECT_EQ(saved.config().local_variance_scales, expected) << to_string(pace);
+  }
+}
+
 TEST(TrainingSessionLive, ARewardRightAfterTrainingStartsReachesNothingAndLearnsNothing) {
   RobotLog log;
   SessionConfig c = live(5);  // a step every 0.2 s

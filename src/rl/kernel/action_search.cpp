@@ -60,8 +60,8 @@ void ActionSearch::prepare(const TransitionModel& model, std::span<const double>
       dist += (state[k] - x[k]) * (state[k] - x[k]);
       dot += state[k] * x[k];
     }
-    state_weight_(i) = (shape_.local_variance > 0 ? shape_.local_variance * std::exp(-0.5 * dist * inv_ls2) : 0.0) +
-                       h.shared_weight;
+    const double local = shape_.local_variance * h.local_scale;
+    state_weight_(i) = (local > 0 ? local * std::exp(-0.5 * dist * inv_ls2) : 0.0) + h.shared_weight;
     const double p = h.linear_weight > 0 ? polynomial(dot, h.state_degree) : 0.0;
     base_(i) = h.linear_weight * p;
     slope_(i) = h.linear_weight > 0 ? h.linear_weight * (p - 1.0 + shape_.pure_action_weight) : 0.0;
@@ -76,6 +76,7 @@ void ActionSearch::prepare(const TransitionModel& model, std::span<const double>
   self_polynomial_ = polynomial(self_dot, h.state_degree);
   linear_weight_ = h.linear_weight;
   shared_weight_ = h.shared_weight;
+  local_scale_ = h.local_scale;
 }
 
 void ActionSearch::grid_point(std::size_t index, double* u) const {
@@ -137,7 +138,7 @@ void ActionSearch::evaluate_grid(const TransitionModel& model) {
 double ActionSearch::prior_variance(const double* u) const {
   double uu = 0;
   for (std::size_t d = 0; d < shape_.action_dims; ++d) uu += u[d] * u[d];
-  return shape_.local_variance + shared_weight_ +
+  return shape_.local_variance * local_scale_ + shared_weight_ +
          linear_weight_ * (self_polynomial_ + (self_polynomial_ - 1.0 + shape_.pure_action_weight) * uu);
 }
 

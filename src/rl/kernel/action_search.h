@@ -64,6 +64,7 @@ class ActionSearch {
   double self_polynomial_ = 0;    // P(s, s)
   double linear_weight_ = 0;      // c
   double shared_weight_ = 0;      // w
+  double local_scale_ = 1.0;      // lambda
   Eigen::MatrixXd table_;         // n x (action_dims * levels): exp(-(g_l - u_id)^2 / (2 la^2))
   Eigen::VectorXd product_;       // n: the action kernel of one grid point against each point
   Eigen::VectorXd grid_mean_;     // grid_size

@@ -26,7 +26,7 @@ double kernel(const KernelShape& shape, const Hyperparameters& h, const double* 
   if (shape.local_variance > 0 || h.shared_weight > 0) {
     const double state_part =
         shape.local_variance > 0
-            ? shape.local_variance * std::exp(-0.5 * state_dist / (h.state_length * h.state_length))
+            ? shape.local_variance * h.local_scale * std::exp(-0.5 * state_dist / (h.state_length * h.state_length))
             : 0.0;
     k = (state_part + h.shared_weight) * std::exp(-0.5 * action_dist / (h.action_length * h.action_length));
   }

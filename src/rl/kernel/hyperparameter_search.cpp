@@ -18,26 +18,39 @@ std::size_t HyperparameterAxes::axis_size(std::size_t axis) const {
     case 2: return linear_weights.size();
     case 3: return noise_variances.size();
     case 4: return state_degrees.size();
-    default: return shared_weights.size();
+    case 5: return shared_weights.size();
+    default: return local_scales.size();
   }
 }
 
 Hyperparameters HyperparameterAxes::at(const GridIndex& i) const {
   return {state_lengths[i[0]], action_lengths[i[1]], linear_weights[i[2]], noise_variances[i[3]],
-          state_degrees[i[4]], shared_weights[i[5]]};
+          state_degrees[i[4]], shared_weights[i[5]], local_scales[i[6]]};
 }
+
+namespace {
+
+// The index of the grid value nearest `target` in log scale (the first of a tie).
+std::size_t nearest_in_log(const std::vector<double>& grid, double target) {
+  std::size_t best = 0;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    const double gap = std::abs(std::log(grid[i] / target));
+    if (gap < nearest) {
+      nearest = gap;
+      best = i;
+    }
+  }
+  return best;
+}
+
+}  // namespace
 
 GridIndex HyperparameterAxes::start() const {
   GridIndex index{};
   for (std::size_t axis = 1; axis < kAxes; ++axis) index[axis] = (axis_size(axis) - 1) / 2;
-  double nearest = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < state_lengths.size(); ++i) {
-    const double gap = std::abs(std::log(state_lengths[i] / state_length_prior));
-    if (gap < nearest) {
-      nearest = gap;
-      index[0] = i;
-    }
-  }
+  index[0] = nearest_in_log(state_lengths, state_length_prior);
+  index[kLocalScaleAxis] = nearest_in_log(local_scales, 1.0);
   return index;
 }
 
@@ -62,6 +75,10 @@ double log_posterior(const KernelShape& shape, const HyperparameterAxes& axes, c
               0.5 * static_cast<double>(n) * std::log(2 * std::numbers::pi);
   if (axes.state_length_prior_width > 0) {
     const double g = std::log(h.state_length / axes.state_length_prior) / axes.state_length_prior_width;
+    lp -= 0.5 * g * g;
+  }
+  if (axes.local_scale_prior_width > 0) {
+    const double g = std::log(h.local_scale) / axes.local_scale_prior_width;
     lp -= 0.5 * g * g;
   }
   return std::isfinite(lp) ? lp : -std::numeric_limits<double>::infinity();

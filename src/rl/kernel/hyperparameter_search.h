@@ -2,7 +2,11 @@
 // posteriori over grids of values, that is, the log marginal likelihood of the stored targets
 //   ln p(y | theta) = -1/2 y^T A^-1 y - 1/2 ln det A - n/2 ln 2 pi,   A = K_theta + noise I,
 // plus a log-normal prior on the state length-scale, ln p(ls) = -(ln ls - ln median)^2 / (2 w^2)
-// (without it, the likelihood picks badly while the states of one trial barely move).
+// (without it, the likelihood picks badly while the states of one trial barely move), and one of
+// median 1 on the local part's scale lambda (its prior variance is v * lambda),
+// ln p(lambda) = -(ln lambda)^2 / (2 wl^2): a handful of rewards says little about an amplitude,
+// and without the prior lambda jumps from grid end to grid end on the quick tasks (flash 8 -> 10
+// rewards, docs/algorithm.md).
 //
 // While the data do not show that the response varies at all, they say nothing about how fast it
 // varies, and the marginal likelihood then favours the longest action length-scale for the
@@ -33,15 +37,17 @@
 namespace fido::rl::kernel {
 
 inline constexpr std::size_t kFullSweepPoints = 32;
-// state length, action length, linear weight, noise, degree, shared action weight
-inline constexpr std::size_t kAxes = 6;
-// The last axis is the kernel's structure, not a smooth scale: whether a response over the action
-// is shared by every state. Each sweep scores all its values, so that the search can jump to the
-// structure the data favour instead of climbing to it one step per sweep.
+// state length, action length, linear weight, noise, degree, shared action weight, local scale
+inline constexpr std::size_t kAxes = 7;
+// The shared action weight's axis is the kernel's structure, not a smooth scale: whether a
+// response over the action is shared by every state. Each sweep scores all its values, so that
+// the search can jump to the structure the data favour instead of climbing to it one step per
+// sweep. Every other axis is smooth: a sweep tries one step either way.
 inline constexpr std::size_t kActionLengthAxis = 1;
-inline constexpr std::size_t kFirstStructureAxis = 5;
+inline constexpr std::size_t kSharedWeightAxis = 5;
+inline constexpr std::size_t kLocalScaleAxis = 6;
 inline constexpr std::size_t kStructureAxes = 1;
-inline constexpr bool is_structure_axis(std::size_t axis) { return axis >= kFirstStructureAxis; }
+inline constexpr bool is_structure_axis(std::size_t axis) { return axis == kSharedWeightAxis; }
 inline constexpr std::size_t kMaxGridValues = 16;  // the most values of one axis (validate())
 // The most candidates of one sweep: the centre, two neighbours on each smooth axis, and every
 // other value of each structure axis.
@@ -53,13 +59,15 @@ struct HyperparameterAxes {
   std::vector<double> state_lengths, action_lengths, linear_weights, noise_variances;
   std::vector<std::size_t> state_degrees;
   std::vector<double> shared_weights;
+  std::vector<double> local_scales = {1.0};
   double state_length_prior = 0.7;
   double state_length_prior_width = 0.3;  // 0: no prior
+  double local_scale_prior_width = 0;     // of ln lambda, median 1; 0: no prior
 
   std::size_t axis_size(std::size_t axis) const;
   Hyperparameters at(const GridIndex& index) const;
-  // Where the search starts: the state length nearest the prior's median, and the middle (lower
-  // middle) of every other axis.
+  // Where the search starts: the state length nearest its prior's median, the local scale nearest
+  // 1, and the middle (lower middle) of every other axis.
   GridIndex start() const;
 };
 

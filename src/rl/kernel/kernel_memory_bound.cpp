@@ -21,7 +21,8 @@ std::size_t memory_bound(const KernelQLearnerConfig& c) {
   std::size_t grid = 1;
   for (std::size_t i = 0; i < m; ++i) grid *= levels;
   const std::size_t grids = c.state_length_scales.size() + c.action_length_scales.size() +
-                            c.linear_weights.size() + c.noise_variances.size() + c.state_degrees.size();
+                            c.linear_weights.size() + c.noise_variances.size() + c.state_degrees.size() +
+                            c.shared_action_weights.size() + c.local_variance_scales.size();
 
   HeapTally t;
   t.block(sizeof(KernelQLearner::Impl));
@@ -34,6 +35,8 @@ std::size_t memory_bound(const KernelQLearnerConfig& c) {
     t.doubles(c.linear_weights.size());
     t.doubles(c.noise_variances.size());
     t.block(c.state_degrees.size() * sizeof(std::size_t));
+    t.doubles(c.shared_action_weights.size());
+    t.doubles(c.local_variance_scales.size());
   };
   config_blocks();
   t.doubles(c.state_length_scales.size());
@@ -41,6 +44,8 @@ std::size_t memory_bound(const KernelQLearnerConfig& c) {
   t.doubles(c.linear_weights.size());
   t.doubles(c.noise_variances.size());
   t.block(c.state_degrees.size() * sizeof(std::size_t));
+  t.doubles(c.shared_action_weights.size());
+  t.doubles(c.local_variance_scales.size());
   // TransitionModel: inputs, rewards, next states, targets, alpha, factor and its scratch, k(x),
   // the Gram matrix for refactoring.
   t.doubles(dx * cap);

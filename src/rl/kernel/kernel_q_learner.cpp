@@ -36,8 +36,10 @@ kernel::KernelShape shape_of(const KernelQLearnerConfig& c) {
 }
 
 kernel::HyperparameterAxes axes_of(const KernelQLearnerConfig& c) {
-  return {c.state_length_scales, c.action_length_scales, c.linear_weights, c.noise_variances, c.state_degrees,
-          c.shared_action_weights, c.state_length_prior, c.state_length_prior_width};
+  return {c.state_length_scales,   c.action_length_scales, c.linear_weights,
+          c.noise_variances,       c.state_degrees,        c.shared_action_weights,
+          c.local_variance_scales, c.state_length_prior,   c.state_length_prior_width,
+          c.local_variance_prior_width};
 }
 
 double log_normal_density(double y, double mean, double variance) {

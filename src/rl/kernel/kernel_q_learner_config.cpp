@@ -49,6 +49,7 @@ void KernelQLearnerConfig::validate() const {
   check_grid(linear_weights, "linear_weights", true);
   check_grid(noise_variances, "noise_variances", false);
   check_grid(shared_action_weights, "shared_action_weights", true);
+  check_grid(local_variance_scales, "local_variance_scales", false);
   for (std::size_t i = 0; i < noise_variances.size(); ++i) {
     if (noise_variances[i] < 1e-6) {
       bad("noise_variances[" + std::to_string(i) + "]", std::to_string(noise_variances[i]),
@@ -70,6 +71,9 @@ void KernelQLearnerConfig::validate() const {
           "state_length_prior_width", state_length_prior_width, "must be in [0, 100]");
   require(std::isfinite(local_variance) && local_variance >= 0 && local_variance <= 1e6, "local_variance",
           local_variance, "must be in [0, 1e6]");
+  require(std::isfinite(local_variance_prior_width) && local_variance_prior_width >= 0 &&
+              local_variance_prior_width <= 100,
+          "local_variance_prior_width", local_variance_prior_width, "must be in [0, 100]");
   require(pure_action_weight >= 0 && pure_action_weight <= 1, "pure_action_weight", pure_action_weight,
           "must be in [0, 1]");
   std::size_t corners = 1;
@@ -98,6 +102,11 @@ void KernelQLearnerConfig::validate() const {
   if (local_variance == 0 && !global) {
     bad("local_variance", "0", "with every linear and shared action weight 0 the kernel would be zero");
   }
+}
+
+KernelQLearnerConfig live_training_config(KernelQLearnerConfig config) {
+  config.local_variance_scales = {0.1, 0.3, 1.0, 3.0};
+  return config;
 }
 
 }  // namespace fido

@@ -36,6 +36,15 @@ void serialize(Ar& ar, C& c) {
   ar(c.state_length_prior, "state_length_prior");
   ar(c.state_length_prior_width, "state_length_prior_width");
   ar(c.local_variance, "local_variance");
+  ar.since(4, c.local_variance_scales, "local_variance_scales");
+  ar.since(4, c.local_variance_prior_width, "local_variance_prior_width");
+  // Files from before the searched local scale load with lambda fixed at 1, and behave as they did.
+  if constexpr (Ar::loading) {
+    if (ar.version() < 4) {
+      c.local_variance_scales = {1.0};
+      c.local_variance_prior_width = 0;
+    }
+  }
   ar(c.pure_action_weight, "pure_action_weight");
   ar(c.search_points, "search_points");
   ar(c.exploration, "exploration");
@@ -105,11 +114,12 @@ void serialize_state(Ar& ar, M& m) {
   ar(alpha, "memory alpha");
 
   // The hyperparameter search: the grid point in use, and the sweep in progress. A grid index is
-  // written as its first five axes (all that version 2 had) and, since version 3, the index of the
-  // shared action weight apart (kLaterAxes per index).
+  // written as its first five axes (all that version 2 had) and, since version 3, the later axes
+  // apart (kLaterAxes per index): the shared action weight's index and, since version 4, the local
+  // scale's.
   using FirstAxes = std::array<std::size_t, 5>;
   constexpr std::size_t kLaterAxes = rl::kernel::kAxes - 5;
-  static_assert(kLaterAxes == 1);
+  static_assert(kLaterAxes == 2);
   FirstAxes centre{};
   std::vector<FirstAxes> candidates;
   std::vector<std::size_t> centre_later, candidates_later;
@@ -155,6 +165,14 @@ void serialize_state(Ar& ar, M& m) {
     if (ar.version() < 3) {
       centre_later.assign(kLaterAxes, 0);
       candidates_later.assign(kLaterAxes * candidates.size(), 0);
+    } else if (ar.version() < 4) {
+      // One later axis per index (the shared weight's); the local scale's grid is {1}: index 0.
+      ar.require(centre_later.size() == 1 && candidates_later.size() == candidates.size(),
+                 "the hyperparameter candidates do not fit");
+      centre_later.push_back(0);
+      std::vector<std::size_t> widened;
+      for (std::size_t shared : candidates_later) widened.insert(widened.end(), {shared, 0});
+      candidates_later = std::move(widened);
     }
     ar.require(centre_later.size() == kLaterAxes && candidates_later.size() == kLaterAxes * candidates.size(),
                "the hyperparameter candidates do not fit");

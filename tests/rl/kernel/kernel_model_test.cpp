@@ -21,7 +21,8 @@ namespace fido::rl::kernel {
 namespace {
 
 const KernelShape kShape{2, 2, 1.0, 0.1};  // 2 state and 2 action dimensions
-const Hyperparameters kH{0.5, 0.8, 0.1, 0.03, 2, 0.3};  // a shared action weight of 0.3
+// A shared action weight of 0.3, and a local scale of 1.7 (the local part's prior variance 1.7).
+const Hyperparameters kH{0.5, 0.8, 0.1, 0.03, 2, 0.3, 1.7};
 
 std::vector<double> random_point(Rng& rng, std::size_t dims) {
   std::vector<double> x(dims);
@@ -48,7 +49,7 @@ TEST(CombinedKernel, MatchesItsFormula) {
   const double ds = 0.09 + 0.49, da = 0.16 + 2.89, dot = -0.02 - 0.12, uu = 0.05 - 0.7;
   const double p = (1 + dot) * (1 + dot);
   const double expected =
-      (std::exp(-ds / (2 * 0.25)) + 0.3) * std::exp(-da / (2 * 0.64)) + 0.1 * (p + (p - 1 + 0.1) * uu);
+      (1.7 * std::exp(-ds / (2 * 0.25)) + 0.3) * std::exp(-da / (2 * 0.64)) + 0.1 * (p + (p - 1 + 0.1) * uu);
   EXPECT_NEAR(kernel(kShape, kH, x, y), expected, 1e-14);
   EXPECT_DOUBLE_EQ(kernel(kShape, kH, x, y), kernel(kShape, kH, y, x));
   EXPECT_DOUBLE_EQ(polynomial(0.5, 3), 3.375);
@@ -179,6 +180,22 @@ TEST(ActionSearch, OptimismGoesWhereTheModelHasNotBeen) {
   EXPECT_LE(ratio, 1.0);
 }
 
+TEST(ActionSearch, OptimismReportsTheModelsSigmaOverThePriors) {
+  // The ratio optimistic() returns is the model's posterior sd over the prior sd at the action it
+  // picks: both with the local scale (kH's 1.7) that the model uses.
+  const TransitionModel model = filled_model(30, 30, 43);
+  ActionSearch search(kShape, 30, 32);
+  Rng rng(44), explore(45);
+  for (int t = 0; t < 5; ++t) {
+    const auto s = random_point(rng, 2);
+    std::vector<double> u(2);
+    const double ratio = search.optimistic(model, s, 1.0, explore, u);
+    const std::vector<double> x = {s[0], s[1], u[0], u[1]};
+    const double expected = std::min(1.0, std::sqrt(model.variance(x.data()) / kernel(kShape, kH, x.data(), x.data())));
+    EXPECT_NEAR(ratio, expected, 1e-9) << t;
+  }
+}
+
 TEST(ActionSearch, GridLevels) {
   EXPECT_EQ(grid_levels(32, 1), 32u);
   EXPECT_EQ(grid_levels(32, 2), 5u);
@@ -188,7 +205,8 @@ TEST(ActionSearch, GridLevels) {
 }
 
 HyperparameterAxes test_axes() {
-  return {{0.2, 0.5, 1.0, 2.0}, {0.4, 0.8, 1.6}, {0.0, 0.1, 1.0}, {0.01, 0.1}, {1, 2}, {0.0, 0.5}, 0.7, 0.0};
+  return {{0.2, 0.5, 1.0, 2.0}, {0.4, 0.8, 1.6}, {0.0, 0.1, 1.0}, {0.01, 0.1}, {1, 2}, {0.0, 0.5}, {0.5, 1.7, 3.0},
+          0.7, 0.0, 0.0};
 }
 
 TEST(HyperparameterSearch, LogPosteriorIsTheGaussianLogLikelihood) {
@@ -210,6 +228,48 @@ TEST(HyperparameterSearch, LogPosteriorIsTheGaussianLogLikelihood) {
   const double with_prior = log_posterior(kShape, axes, kH, model.inputs(), model.targets(), gram, scratch);
   const double g = std::log(0.5 / 0.7) / 0.5;
   EXPECT_NEAR(with_prior, direct - 0.5 * g * g, 1e-8);
+  // The local scale's prior: log-normal of median 1.
+  axes.local_scale_prior_width = 0.8;
+  const double with_both = log_posterior(kShape, axes, kH, model.inputs(), model.targets(), gram, scratch);
+  const double gs = std::log(1.7) / 0.8;
+  EXPECT_NEAR(with_both, direct - 0.5 * g * g - 0.5 * gs * gs, 1e-8);
+}
+
+TEST(HyperparameterSearch, StartsAtTheLocalScaleNearestOne) {
+  HyperparameterAxes axes = test_axes();
+  EXPECT_EQ(axes.start()[kLocalScaleAxis], 1u);  // 1.7 of {0.5, 1.7, 3}
+  axes.local_scales = {0.1, 0.3, 1.0, 3.0};
+  EXPECT_EQ(axes.start()[kLocalScaleAxis], 2u);
+  axes.local_scales = {0.5, 2.0};  // a tie in log scale: the first
+  EXPECT_EQ(axes.start()[kLocalScaleAxis], 0u);
+  axes.local_scales = {4.0};
+  EXPECT_EQ(axes.start()[kLocalScaleAxis], 0u);
+}
+
+TEST(HyperparameterSearch, TheLocalScaleFollowsTheTargetsScale) {
+  // The same inputs with targets ten times smaller: the search ends at a smaller local scale (the
+  // marginal likelihood's amplitude); with a narrow prior it stays at 1.
+  HyperparameterAxes axes = test_axes();
+  axes.local_scales = {0.01, 0.1, 1.0};
+  axes.noise_variances = {0.0001};
+  const TransitionModel model = filled_model(30, 30, 63);
+  TransitionModel small(kShape, 30, kH);
+  for (std::size_t i = 0; i < model.size(); ++i) {
+    const double* x = model.input(i);
+    small.add(std::vector<double>(x, x + 4), 0.0, std::vector<double>{0.0, 0.0}, 0.1 * model.targets()(static_cast<Eigen::Index>(i)));
+  }
+  small.update_alpha();
+  const auto settle = [](HyperparameterSearch& search, const TransitionModel& m) {
+    for (int i = 0; i < 40; ++i) search.step(m);
+    return search.current().local_scale;
+  };
+  HyperparameterSearch full(kShape, axes, 30), shrunk(kShape, axes, 30);
+  const double at_full = settle(full, model), at_small = settle(shrunk, small);
+  EXPECT_LT(at_small, at_full);
+  EXPECT_LE(at_small, 0.1);
+  axes.local_scale_prior_width = 0.05;
+  HyperparameterSearch narrow(kShape, axes, 30);
+  EXPECT_EQ(settle(narrow, small), 1.0);
 }
 
 TEST(HyperparameterSearch, ClimbsToTheBestGridPoint) {
@@ -229,12 +289,14 @@ TEST(HyperparameterSearch, ClimbsToTheBestGridPoint) {
         for (std::size_t d = 0; d < 2; ++d) {
           for (std::size_t e = 0; e < 2; ++e) {
             for (std::size_t f = 0; f < 2; ++f) {
-              const GridIndex index{a, b, c, d, e, f};
-              const double lp =
-                  log_posterior(kShape, axes, axes.at(index), model.inputs(), model.targets(), gram, scratch);
-              if (lp > best) {
-                best = lp;
-                best_index = index;
+              for (std::size_t g = 0; g < 3; ++g) {
+                const GridIndex index{a, b, c, d, e, f, g};
+                const double lp =
+                    log_posterior(kShape, axes, axes.at(index), model.inputs(), model.targets(), gram, scratch);
+                if (lp > best) {
+                  best = lp;
+                  best_index = index;
+                }
               }
             }
           }
@@ -271,14 +333,14 @@ TEST(HyperparameterSearch, ASweepScoresEveryValueOfTheStructureAxis) {
   axes.shared_weights = {0.0, 0.1, 0.3, 1.0, 3.0};
   HyperparameterSearch search(kShape, axes, 60);
   search.step(model);  // begins the sweep at the start: the lower middle, 0.3
-  ASSERT_EQ(search.centre()[kFirstStructureAxis], 2u);
+  ASSERT_EQ(search.centre()[kSharedWeightAxis], 2u);
   std::vector<bool> seen(5, false);
   for (const GridIndex& c : search.sweep().candidates) {
     bool only_structure_moved = true;
     for (std::size_t axis = 0; axis < kAxes; ++axis) {
-      if (axis != kFirstStructureAxis && c[axis] != search.centre()[axis]) only_structure_moved = false;
+      if (axis != kSharedWeightAxis && c[axis] != search.centre()[axis]) only_structure_moved = false;
     }
-    if (only_structure_moved) seen[c[kFirstStructureAxis]] = true;
+    if (only_structure_moved) seen[c[kSharedWeightAxis]] = true;
   }
   for (std::size_t i = 0; i < 5; ++i) EXPECT_TRUE(seen[i]) << "shared weight " << axes.shared_weights[i];
   // Each smooth axis contributes at most its two neighbours.
