@@ -207,6 +207,21 @@ void bind_kernel_q_learner(py::module_& m) {
                    "The posterior standard deviation of Q at the last action chosen, as a share of "
                    "its prior standard deviation there: 1 knows nothing, 0 is certain. 1 before "
                    "the first choice.");
+  m.def(
+      "live_training_config",
+      [] {
+        // What live_training_config() changes in a config: the one grid it searches.
+        const KernelQLearnerConfig live = live_training_config(KernelQLearnerConfig{});
+        py::list scales;
+        for (double v : live.local_variance_scales) scales.append(v);
+        py::dict kwargs;
+        kwargs["local_variance_scales"] = scales;
+        return kwargs;
+      },
+      "The KernelQLearner keywords of C++ fido::live_training_config(), for live training with "
+      "DelayedCredit (fido serve --pace live gives them to a new kernel learner): "
+      "KernelQLearner(state_dims=..., action_min=..., action_max=..., **fido.live_training_config()).");
+  set_public_module(m.attr("live_training_config"), "fido");
 }
 
 // The Python object of a learner that fido::load_learner or fido::learner_from_bytes opened: an

@@ -45,6 +45,13 @@ def test_each_learner_has_its_default_rule():
     assert fido.default_credit_rule(kernel) == "scaled"
     assert fido.default_credit_rule(control) == "relative"
     assert fido.DelayedCredit(rule=fido.default_credit_rule(kernel)).config["rule"] == "scaled"
+
+
+def test_live_training_config_searches_the_local_scale():
+    live = fido.KernelQLearner(state_dims=1, action_min=[0.0], action_max=[1.0], **fido.live_training_config())
+    lockstep = fido.KernelQLearner(state_dims=1, action_min=[0.0], action_max=[1.0])
+    assert live.config["local_variance_scales"] == [0.1, 0.3, 1.0, 3.0]
+    assert lockstep.config["local_variance_scales"] == [1.0]
     with pytest.raises(TypeError):
         fido.default_credit_rule(lambda s, a, r, n: None)
 

@@ -31,6 +31,7 @@ from ._fido import (
     action_grid,
     default_credit_rule,
     learner_from_bytes,
+    live_training_config,
     load_learner,
 )
 from . import sim
@@ -47,6 +48,7 @@ __all__ = [
     "action_grid",
     "default_credit_rule",
     "learner_from_bytes",
+    "live_training_config",
     "load_learner",
     "sim",
 ]
