@@ -123,9 +123,11 @@ TEST(LivePerson, TheLiveBenchTrainsTheKernelLearnerWithItsLiveConfig) {
   const auto live = make_live_learner({LearnerKind::kernel}, probe.spec(), 4);
   const auto* kernel = dynamic_cast<const KernelQLearner*>(live.get());
   ASSERT_NE(kernel, nullptr);
-  EXPECT_EQ(kernel->config().local_variance_scales, live_training_config(kernel_config(probe.spec(), Ablation::none, 4)).local_variance_scales);
+  const KernelQLearnerConfig expected = live_training_config(kernel_config(probe.spec(), Ablation::none, 4));
+  EXPECT_EQ(kernel->config().local_variance_scales, expected.local_variance_scales);
   EXPECT_EQ(kernel->config().local_variance_scales.size(), 4u);
-  EXPECT_NE(dynamic_cast<const ControlSystem*>(make_live_learner({LearnerKind::fido}, probe.spec(), 4).get()), nullptr);
+  const auto fido = make_live_learner({LearnerKind::fido}, probe.spec(), 4);
+  EXPECT_NE(dynamic_cast<const ControlSystem*>(fido.get()), nullptr);
   EXPECT_THROW(make_live_learner({LearnerKind::kernel, Ablation::replay}, probe.spec(), 4), std::invalid_argument);
 }
 

@@ -256,7 +256,8 @@ TEST(HyperparameterSearch, TheLocalScaleFollowsTheTargetsScale) {
   TransitionModel small(kShape, 30, kH);
   for (std::size_t i = 0; i < model.size(); ++i) {
     const double* x = model.input(i);
-    small.add(std::vector<double>(x, x + 4), 0.0, std::vector<double>{0.0, 0.0}, 0.1 * model.targets()(static_cast<Eigen::Index>(i)));
+    const double target = 0.1 * model.targets()(static_cast<Eigen::Index>(i));
+    small.add(std::vector<double>(x, x + 4), 0.0, std::vector<double>{0.0, 0.0}, target);
   }
   small.update_alpha();
   const auto settle = [](HyperparameterSearch& search, const TransitionModel& m) {
