@@ -82,12 +82,11 @@ struct KernelQLearnerConfig {
   double local_variance = 1.0;      // v, >= 0 (0 switches the local part off)
   // The local part's prior variance is v * lambda, with lambda searched on this grid (positive; the
   // search starts at the value nearest 1) under a log-normal prior of median 1: the standard
-  // deviation of ln lambda is local_variance_prior_width (0: no prior). By default lambda is 1:
-  // lockstep rewards have the protocol's scale, [-1, 1], and searching lambda there made the line
-  // robot of examples/robots/
-  // follow the line on 96 of 200 seeds instead of 118. live_training_config() searches it
-  // (docs/algorithm.md).
-  std::vector<double> local_variance_scales = {1.0};
+  // deviation of ln lambda is local_variance_prior_width (0: no prior). A grid of {1} fixes it.
+  // Searched by default (docs/algorithm.md, "Choices"): fewer rewards on stay-still, line and
+  // noisy-line, and on the line robot of examples/robots/, at 1000 held-out seeds, the same share
+  // of seeds that follow the line within the noise.
+  std::vector<double> local_variance_scales = {0.1, 0.3, 1.0, 3.0};
   double local_variance_prior_width = 1.0;
   double pure_action_weight = 0.1;  // rho in [0, 1]: the weight of Q's state-independent slope
 
@@ -184,6 +183,8 @@ std::size_t memory_bound(const KernelQLearnerConfig& config);
 // 8-9 transitions of its window, each with about an eighth of it (the kernel learner's `scaled`
 // rule), so the size of the responses the learner sees is not the protocol's and has to come from
 // the data. 100 runs of the seven live tasks (fido bench --person live): docs/live-training.md.
+// The default config searches lambda on the same grid (at either pace, docs/algorithm.md), so this
+// changes only a config that fixed it.
 KernelQLearnerConfig live_training_config(KernelQLearnerConfig config);
 
 }  // namespace fido

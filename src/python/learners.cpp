@@ -220,7 +220,8 @@ void bind_kernel_q_learner(py::module_& m) {
       },
       "The KernelQLearner keywords of C++ fido::live_training_config(), for live training with "
       "DelayedCredit (fido serve --pace live gives them to a new kernel learner): "
-      "KernelQLearner(state_dims=..., action_min=..., action_max=..., **fido.live_training_config()).");
+      "KernelQLearner(state_dims=..., action_min=..., action_max=..., **fido.live_training_config()). "
+      "The default KernelQLearner already searches the same grid.");
   set_public_module(m.attr("live_training_config"), "fido");
 }
 

@@ -149,9 +149,12 @@ TEST(KernelQLearner, LearnsAStateDependentActionOverManySeeds) {
 }
 
 TEST(KernelQLearner, LiveTrainingConfigSearchesTheLocalScale) {
-  const KernelQLearnerConfig lockstep = small_config(3);
+  // The default searches it at either pace; live_training_config() also sets the grid of a config
+  // that fixed it.
+  EXPECT_EQ(KernelQLearnerConfig{}.local_variance_scales, (std::vector<double>{0.1, 0.3, 1.0, 3.0}));
+  KernelQLearnerConfig lockstep = small_config(3);
+  lockstep.local_variance_scales = {1.0};
   const KernelQLearnerConfig live = live_training_config(lockstep);
-  EXPECT_EQ(lockstep.local_variance_scales, std::vector<double>{1.0});
   EXPECT_EQ(live.local_variance_scales, (std::vector<double>{0.1, 0.3, 1.0, 3.0}));
   EXPECT_EQ(live.shared_action_weights, lockstep.shared_action_weights);
   EXPECT_EQ(live.seed, lockstep.seed);

@@ -53,21 +53,24 @@ void expect_learns(const std::string& name, std::size_t min_solved, std::size_t 
 TEST(KernelLearning, Flash) { expect_learns("flash", 39, 12); }
 TEST(KernelLearning, Float) { expect_learns("float", 39, 12); }
 TEST(KernelLearning, Drive) { expect_learns("drive", 39, 14); }
-TEST(KernelLearning, Line) { expect_learns("line", 38, 80); }
-TEST(KernelLearning, NoisyLine) { expect_learns("noisy-line", 38, 80); }
+// Seeds 1-40 with the local scale searched (the default): line 40/40 at median 33, noisy-line
+// 40/40 at 42 (before, with it fixed at 1, the bars were 80).
+TEST(KernelLearning, Line) { expect_learns("line", 38, 50); }
+TEST(KernelLearning, NoisyLine) { expect_learns("noisy-line", 38, 55); }
 
 // The two hardware tasks whose best action is the same in every state, which the shared action
-// term is for. Seeds 1-40 measured 40/40 at median 27 (stay-still) and 40/40 at median 41
-// (drive-straight); without the term (shared_action_weights {0}) 40/40 at 94 and 33/40 at 133.
-TEST(KernelLearning, StayStill) { expect_learns("stay-still", 39, 45); }
+// term is for. Seeds 1-40 measured 40/40 at median 12 (stay-still) and 40/40 at median 28
+// (drive-straight); when the term was new (the local scale fixed at 1, the action length-scale never held) 40/40 at 27
+// and at 41, and without the term (shared_action_weights {0}) 40/40 at 94 and 33/40 at 133.
+TEST(KernelLearning, StayStill) { expect_learns("stay-still", 39, 20); }
 TEST(KernelLearning, DriveStraight) { expect_learns("drive-straight", 37, 80); }
 
-// Live training (the simulated late person, fido bench --person live) on line: the live config's
-// searched local scale (live_training_config) against the lockstep config's fixed one, on the same
-// 20 seeds. Measured on seeds 1-20: medians 57 against 73 rewards (ping-pong: 35 against 50; flash
+// Live training (the simulated late person, fido bench --person live) on line: the searched local
+// scale (the default, as live_training_config() has it) against one fixed at 1, on the same 20
+// seeds. Measured on seeds 1-20: medians 57 against 73 rewards (ping-pong: 35 against 50; flash
 // on seeds 1-30 ties at 43, though at 100 runs it is 35 against 51).
-TEST(KernelLearning, LiveLineWithTheLiveConfig) {
-  const auto median_rewards = [](bool live) {
+TEST(KernelLearning, LiveLineSearchingTheLocalScale) {
+  const auto median_rewards = [](bool searched) {
     std::vector<std::size_t> rewards;
     for (std::uint64_t seed = 1; seed <= 20; ++seed) {
       auto task = fido::sim::make_task("line");
@@ -76,7 +79,8 @@ TEST(KernelLearning, LiveLineWithTheLiveConfig) {
       c.action_min = task->spec().action_min;
       c.action_max = task->spec().action_max;
       c.seed = seed;
-      fido::KernelQLearner learner(live ? fido::live_training_config(c) : c);
+      if (!searched) c.local_variance_scales = {1.0};
+      fido::KernelQLearner learner(c);
       const auto run = fido::bench::run_live(*task, learner, fido::bench::LivePersonConfig{}, 300, seed);
       rewards.push_back(run.rewards.value_or(301));
     }
@@ -84,8 +88,8 @@ TEST(KernelLearning, LiveLineWithTheLiveConfig) {
     return rewards[(rewards.size() - 1) / 2];
   };
   const std::size_t fixed = median_rewards(false), searched = median_rewards(true);
-  std::printf("live line, 20 seeds: median %zu rewards (live config) against %zu (fixed scale)\n", searched,
-              fixed);
+  std::printf("live line, 20 seeds: median %zu rewards (local scale searched) against %zu (fixed at 1)\n",
+              searched, fixed);
   EXPECT_LT(searched, fixed);
 }
 

@@ -49,9 +49,11 @@ def test_each_learner_has_its_default_rule():
 
 def test_live_training_config_searches_the_local_scale():
     live = fido.KernelQLearner(state_dims=1, action_min=[0.0], action_max=[1.0], **fido.live_training_config())
-    lockstep = fido.KernelQLearner(state_dims=1, action_min=[0.0], action_max=[1.0])
+    default = fido.KernelQLearner(state_dims=1, action_min=[0.0], action_max=[1.0])
+    fixed = fido.KernelQLearner(state_dims=1, action_min=[0.0], action_max=[1.0], local_variance_scales=[1.0])
     assert live.config["local_variance_scales"] == [0.1, 0.3, 1.0, 3.0]
-    assert lockstep.config["local_variance_scales"] == [1.0]
+    assert default.config["local_variance_scales"] == [0.1, 0.3, 1.0, 3.0]  # searched at either pace
+    assert fixed.config["local_variance_scales"] == [1.0]
     with pytest.raises(TypeError):
         fido.default_credit_rule(lambda s, a, r, n: None)
 

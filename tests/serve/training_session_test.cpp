@@ -782,8 +782,9 @@ TEST(TrainingSessionLive, TheCreditRuleIsTheOneAskedForOrTheLearnersDefault) {
   }
 }
 
-TEST(TrainingSessionLive, ANewKernelModelSearchesTheLocalScaleOnlyInLivePace) {
-  // live_training_config() for a new kernel learner in live pace; the lockstep config otherwise.
+TEST(TrainingSessionLive, ANewKernelModelSearchesTheLocalScaleAtEitherPace) {
+  // live_training_config() for a new kernel learner in live pace, the default config otherwise:
+  // both search the local scale.
   for (const Pace pace : {Pace::live, Pace::lockstep}) {
     TempDir dir;
     RobotLog log;
@@ -794,9 +795,8 @@ TEST(TrainingSessionLive, ANewKernelModelSearchesTheLocalScaleOnlyInLivePace) {
       session.save();
     }
     const KernelQLearner saved = KernelQLearner::load(*c.model);
-    const std::vector<double> expected =
-        pace == Pace::live ? std::vector<double>{0.1, 0.3, 1.0, 3.0} : std::vector<double>{1.0};
-    EXPECT_EQ(saved.config().local_variance_scales, expected) << to_string(pace);
+    EXPECT_EQ(saved.config().local_variance_scales, (std::vector<double>{0.1, 0.3, 1.0, 3.0}))
+        << to_string(pace);
   }
 }
 

@@ -170,7 +170,7 @@ class KernelQLearner(Learner):
         state_length_prior: float = 0.7,
         state_length_prior_width: float = 0.3,
         local_variance: float = 1.0,
-        local_variance_scales: Sequence[float] = [1.0],
+        local_variance_scales: Sequence[float] = [0.1, 0.3, 1.0, 3.0],
         local_variance_prior_width: float = 1.0,
         pure_action_weight: float = 0.1,
         search_points: int = 32,

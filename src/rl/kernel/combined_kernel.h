@@ -2,7 +2,7 @@
 //   k(x, x') = (v lambda * exp(-|s - s'|^2 / (2 ls^2)) + w) * exp(-|u - u'|^2 / (2 la^2))
 //            + c * (P + (P - 1 + rho) * u.u'),   P = (1 + s.s')^p.
 // The first line is the local part: a response over the action that depends on the state (prior
-// variance v lambda; lambda is 1 unless the config searches it, as live training's does), plus one
+// variance v lambda, lambda searched from the data by default, 1 when a config fixes it), plus one
 // that every state shares (w, the shared action weight). w lets a handful of rewards in a few
 // states teach the best action everywhere, when the task's best action does not depend on the
 // state (hold still, drive straight) and the states move with every action.
