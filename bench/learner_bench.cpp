@@ -279,15 +279,19 @@ void BM_Kernel_Reward(benchmark::State& st) {
 }
 // At full memory: no forgetting (change_window 0), so that the memory stays at its capacity and
 // every reward pays the downdate and the largest hyperparameter candidate; `shared` 0 is the
-// kernel without the shared action term (its grid {0}), for the cost the term adds.
+// kernel without the shared action term (its grid {0}), for the cost the term adds, and
+// `searched_scale` 0 the kernel with the local scale fixed at 1 (its grid {1}), for the cost its
+// search adds.
 void BM_Kernel_RewardFullMemory(benchmark::State& st) {
   const auto memory = static_cast<std::size_t>(st.range(2));
   const bool shared = st.range(3) != 0;
-  bench_reward(st, [memory, shared](Shape shape) {
+  const bool searched_scale = st.range(4) != 0;
+  bench_reward(st, [memory, shared, searched_scale](Shape shape) {
     fido::KernelQLearner base = make_kernel_sized(shape, memory);
     fido::KernelQLearnerConfig config = base.config();
     config.change_window = 0;
     if (!shared) config.shared_action_weights = {0.0};
+    if (!searched_scale) config.local_variance_scales = {1.0};
     return fido::KernelQLearner(config);
   });
 }
@@ -337,10 +341,12 @@ BENCHMARK(BM_Kernel_ChoosePrepared)->Apply(kernel_shapes)->Unit(benchmark::kMicr
 BENCHMARK(BM_Kernel_Reward)->Apply(kernel_shapes)->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Kernel_Step)->Apply(kernel_shapes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Kernel_RewardFullMemory)
-    ->ArgNames({"state_dims", "action_dims", "memory", "shared"})
-    ->ArgsProduct({{1, 4}, {1, 3}, {128}, {0, 1}})
-    ->Args({4, 2, 128, 0})
-    ->Args({4, 2, 128, 1})
+    ->ArgNames({"state_dims", "action_dims", "memory", "shared", "searched_scale"})
+    ->ArgsProduct({{1, 4}, {1, 3}, {128}, {0, 1}, {1}})
+    ->Args({4, 2, 128, 0, 1})
+    ->Args({4, 2, 128, 1, 1})
+    ->Args({4, 2, 128, 1, 0})
+    ->Args({4, 3, 128, 1, 0})
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond);
 

@@ -15,7 +15,7 @@ constexpr std::array kFidoAblations = {Ablation::replay, Ablation::temperature,
 
 constexpr std::array kKernelAblations = {Ablation::local,   Ablation::global,   Ablation::search,
                                          Ablation::refresh, Ablation::optimism, Ablation::forgetting,
-                                         Ablation::shared};
+                                         Ablation::shared,  Ablation::scale};
 
 // The table of kinds: one entry per LearnerKind, in the order of `--learner all`.
 constexpr std::array kLearnerKinds = {
@@ -116,6 +116,7 @@ std::string_view ablation_name(Ablation ablation) {
     case Ablation::optimism: return "optimism";
     case Ablation::forgetting: return "forgetting";
     case Ablation::shared: return "shared";
+    case Ablation::scale: return "scale";
   }
   return "?";
 }
@@ -135,6 +136,7 @@ std::string_view ablation_description(Ablation ablation) {
     case Ablation::optimism: return "greedy actions, no optimism";
     case Ablation::forgetting: return "no change detector";
     case Ablation::shared: return "no shared action term (w = 0)";
+    case Ablation::scale: return "local scale fixed at 1 (lambda not searched)";
   }
   return "?";
 }
@@ -211,6 +213,7 @@ KernelQLearnerConfig kernel_config(const sim::TaskSpec& task, Ablation ablation,
     case Ablation::optimism: c.exploration = 0; break;
     case Ablation::forgetting: c.change_window = 0; break;
     case Ablation::shared: c.shared_action_weights = {0.0}; break;
+    case Ablation::scale: c.local_variance_scales = {1.0}; break;
     default: break;  // none, or another kind's
   }
   return c;

@@ -188,10 +188,11 @@ TEST(Learners, AblationsBelongToTheirKind) {
   EXPECT_TRUE(ablations_of(LearnerKind::discrete).empty());
   EXPECT_EQ(all_ablations().data(), fido.data());
   const auto kernel = ablations_of(LearnerKind::kernel);
-  ASSERT_EQ(kernel.size(), 7u);
+  ASSERT_EQ(kernel.size(), 8u);
   EXPECT_EQ(kernel[0], Ablation::local);
   EXPECT_EQ(kernel[5], Ablation::forgetting);
   EXPECT_EQ(kernel[6], Ablation::shared);
+  EXPECT_EQ(kernel[7], Ablation::scale);
   EXPECT_NO_THROW(check_spec({LearnerKind::kernel, Ablation::optimism}));
   EXPECT_THROW(check_spec({LearnerKind::kernel, Ablation::replay}), std::invalid_argument);
   EXPECT_THROW(check_spec({LearnerKind::fido, Ablation::search}), std::invalid_argument);
@@ -252,6 +253,24 @@ TEST(Learners, EachAblationSwitchesOffOneMechanism) {
   EXPECT_EQ(adadelta.trainer.kind, fido::nn::TrainerKind::adadelta);
   EXPECT_DOUBLE_EQ(adadelta.trainer.learning_rate, 1.0);
   EXPECT_TRUE(adadelta.experience_replay);
+}
+
+TEST(Learners, EachKernelAblationChangesItsOwnField) {
+  const fido::sim::TaskSpec spec{"t", 3, {-1.0, 0.0}, {1.0, 2.0}, 1, {}};
+  const fido::KernelQLearnerConfig base = kernel_config(spec, Ablation::none, 9);
+  EXPECT_GT(base.shared_action_weights.size(), 1u);
+  EXPECT_GT(base.local_variance_scales.size(), 1u);  // the local scale is searched by default
+  const auto no_shared = kernel_config(spec, Ablation::shared, 9);
+  EXPECT_EQ(no_shared.shared_action_weights, std::vector<double>{0.0});
+  EXPECT_EQ(no_shared.local_variance_scales, base.local_variance_scales);
+  const auto no_scale = kernel_config(spec, Ablation::scale, 9);
+  EXPECT_EQ(no_scale.local_variance_scales, std::vector<double>{1.0});
+  EXPECT_EQ(no_scale.shared_action_weights, base.shared_action_weights);
+  EXPECT_EQ(no_scale.state_length_scales, base.state_length_scales);
+  EXPECT_NO_THROW(no_scale.validate());
+  EXPECT_EQ(kernel_config(spec, Ablation::search, 9).local_variance_scales, std::vector<double>{1.0});
+  EXPECT_DOUBLE_EQ(kernel_config(spec, Ablation::optimism, 9).exploration, 0.0);
+  EXPECT_EQ(kernel_config(spec, Ablation::forgetting, 9).change_window, 0u);
 }
 
 TEST(Learners, DiscreteUsesAFiveLevelGrid) {

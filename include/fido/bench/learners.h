@@ -44,6 +44,7 @@ enum class Ablation {
   optimism,    // exploration = 0: greedy actions
   forgetting,  // change_window = 0: no change detector
   shared,      // shared_action_weights = {0}: no action response shared by every state
+  scale,       // local_variance_scales = {1}: the local part's scale lambda fixed, not searched
 };
 
 // One row of the table of kinds.
