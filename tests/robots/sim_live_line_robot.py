@@ -5,7 +5,7 @@ credit through fido.DelayedCredit, then 300 greedy steps. docs/live-training.md 
 
     python3 tests/robots/sim_live_line_robot.py BUILD/python --mode live|oracle|mean|lockstep \
         [--rule RULE] [--seconds 25] [--seeds 1,...,8] [--explore every|hold:H|offset:H|repeat:H|episodes:P:H] \
-        [--learner kernel|fido]
+        [--learner kernel|fido] [--delay LO,HI] [--window MIN,MAX] [--rate HZ]
 
 --mode mean: one learn() per reward at the credit-weighted mean state, action and next state
 (TAMER's credit on features); --explore: see Explorer (fido::LiveExplorer's modes, in Python).
@@ -88,7 +88,7 @@ class Explorer:
 
 
 def train(seed, seconds, mode, rule, kw, period=(0.7, 1.3), delay=(0.3, 0.9), window=(0.2, 1.0), lag=0.0,
-          explore='every'):
+          explore='every', dt=0.1):
     rng = random.Random(seed)
     robot = LineRobot(seed, 40, 1000, False, None)
     L = make(seed, kw)
@@ -105,7 +105,7 @@ def train(seed, seconds, mode, rule, kw, period=(0.7, 1.3), delay=(0.3, 0.9), wi
     while t < seconds:
         s = robot.sense(); a = ex.act(t, s); robot.act(a); n = robot.sense()
         credit.record(t, s, a, n); views.append((t, n, a, s))
-        t1 = t + 0.1
+        t1 = t + dt  # the robot still simulates 0.1 s per act: below 10 Hz it moves in slow motion
         while nxt < t1:
             d = rng.uniform(*delay)
             at = nxt - d
@@ -141,12 +141,17 @@ if __name__ == '__main__':
     p.add_argument('--kw', default='{}')
     p.add_argument('--explore', default='every')
     p.add_argument('--learner', default='kernel')
+    p.add_argument('--delay', default='0.3,0.9', help="the person's delay, LO,HI seconds (uniform)")
+    p.add_argument('--window', default='0.2,1.0', help='the credit window, MIN,MAX seconds')
+    p.add_argument('--rate', type=float, default=10.0, help='control steps per second')
     a = p.parse_args()
+    pair = lambda text: tuple(float(x) for x in text.split(','))
     kw = eval(a.kw)
     LEARNER = a.learner
     res = []
     for seed in [int(x) for x in a.seeds.split(',')]:
-        L, n = train(seed, a.seconds, a.mode, a.rule, kw, explore=a.explore)
+        L, n = train(seed, a.seconds, a.mode, a.rule, kw, explore=a.explore, delay=pair(a.delay),
+                     window=pair(a.window), dt=1.0 / a.rate)
         b = greedy(make(seed, kw), seed); g = greedy(L, seed)
         res.append((b, g))
         print(f"seed {seed}: {n} rewards  reward {b[0]:.2f}->{g[0]:.2f}  online {b[1]:.2f}->{g[1]:.2f}", flush=True)
