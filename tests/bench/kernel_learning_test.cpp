@@ -60,8 +60,9 @@ TEST(KernelLearning, NoisyLine) { expect_learns("noisy-line", 38, 55); }
 
 // The two hardware tasks whose best action is the same in every state, which the shared action
 // term is for. Seeds 1-40 measured 40/40 at median 12 (stay-still) and 40/40 at median 28
-// (drive-straight); when the term was new (the local scale fixed at 1, the action length-scale never held) 40/40 at 27
-// and at 41, and without the term (shared_action_weights {0}) 40/40 at 94 and 33/40 at 133.
+// (drive-straight); when the term was new (the local scale fixed at 1, the action length-scale
+// never held) 40/40 at 27 and at 41, and without the term (shared_action_weights {0}) 40/40 at 94
+// and 33/40 at 133.
 TEST(KernelLearning, StayStill) { expect_learns("stay-still", 39, 20); }
 TEST(KernelLearning, DriveStraight) { expect_learns("drive-straight", 37, 80); }
 
