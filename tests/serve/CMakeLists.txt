@@ -67,13 +67,19 @@ endif()
   add_test(NAME robots_train_line_robot_test
            COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/robots/train_line_robot.py
                    $<TARGET_FILE:fido_cli>)
-  set_tests_properties(robots_train_line_robot_test PROPERTIES LABELS learning TIMEOUT 300)
+  # It runs fido serve and a robot process for 16 seeds in turn (about 75 s) and keeps a core busy;
+  # the live test and the browser test check timing (the live pace's rate; the page's frame rate,
+  # bars within 3 s), so the three take the lock `robot_servers` and never run beside each other. (A
+  # browser test run at 768ab5d timed out on the bars while this test ran beside it.)
+  set_tests_properties(robots_train_line_robot_test PROPERTIES LABELS learning TIMEOUT 300
+                       RESOURCE_LOCK robot_servers)
   # The same robot at the live pace (--pace live, 10 Hz): rewards posted late, now and then, as a
   # person gives them (issue 20). About 45 s: four seeds train at once for 25 s each.
   add_test(NAME robots_train_live_line_robot_test
            COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/robots/train_live_line_robot.py
                    $<TARGET_FILE:fido_cli>)
-  set_tests_properties(robots_train_live_line_robot_test PROPERTIES LABELS learning TIMEOUT 180)
+  set_tests_properties(robots_train_live_line_robot_test PROPERTIES LABELS learning TIMEOUT 180
+                       RESOURCE_LOCK robot_servers)
 
 # The load test measures latency, so it runs alone (RUN_SERIAL) and not under the sanitizers.
 add_executable(serve_load_test load_test.cpp)
@@ -92,7 +98,7 @@ target_link_libraries(serve_human_training_test PRIVATE fido::sim)
 if(TARGET fido_cli)
   add_test(NAME serve_browser_test
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/browser/run.sh $<TARGET_FILE:fido_cli>)
-  set_tests_properties(serve_browser_test PROPERTIES LABELS browser TIMEOUT 300
+  set_tests_properties(serve_browser_test PROPERTIES LABELS browser TIMEOUT 300 RESOURCE_LOCK robot_servers
                        ENVIRONMENT "FIDO_ARTIFACTS=${PROJECT_BINARY_DIR}/browser-artifacts")
 endif()
 
