@@ -241,13 +241,6 @@ std::unique_ptr<Learner> make_learner(const LearnerSpec& spec, const sim::TaskSp
   throw std::invalid_argument("make_learner: unknown learner kind");
 }
 
-std::unique_ptr<Learner> make_live_learner(const LearnerSpec& spec, const sim::TaskSpec& task,
-                                           std::uint64_t seed) {
-  if (spec.kind != LearnerKind::kernel) return make_learner(spec, task, seed);
-  check_spec(spec);
-  return std::make_unique<KernelQLearner>(live_training_config(kernel_config(task, spec.ablation, seed)));
-}
-
 std::string discrete_settings_text() {
   const DiscreteQLearnerConfig c;
   std::ostringstream out;

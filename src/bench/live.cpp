@@ -219,7 +219,7 @@ LiveBenchResult run_live_bench(const BenchConfig& config, const LivePersonConfig
         if (!task || !lockstep_task) {
           throw std::runtime_error("run_live_bench: make_task returned no task for " + pair.task);
         }
-        std::unique_ptr<Learner> learner = make_live_learner(pair.spec, task->spec(), seed);
+        std::unique_ptr<Learner> learner = make_learner(pair.spec, task->spec(), seed);
         items[item].live = run_live(*task, *learner, person, config.cap, seed);
         std::unique_ptr<Learner> lockstep = make_learner(pair.spec, task->spec(), seed);
         items[item].lockstep = run_one(*lockstep_task, *lockstep, config.cap, seed).iterations;

@@ -49,7 +49,7 @@ std::string LearnerShape::describe() const {
   return text;
 }
 
-std::unique_ptr<Learner> make_learner(LearnerKind kind, const RobotSpec& robot, std::uint64_t seed, bool live) {
+std::unique_ptr<Learner> make_learner(LearnerKind kind, const RobotSpec& robot, std::uint64_t seed) {
   switch (kind) {
     case LearnerKind::fido: {
       ControlSystemConfig c;
@@ -65,7 +65,7 @@ std::unique_ptr<Learner> make_learner(LearnerKind kind, const RobotSpec& robot, 
       c.action_min = robot.action_min;
       c.action_max = robot.action_max;
       c.seed = seed;
-      return std::make_unique<KernelQLearner>(live ? live_training_config(std::move(c)) : std::move(c));
+      return std::make_unique<KernelQLearner>(std::move(c));
     }
   }
   throw std::invalid_argument("unknown learner kind");

@@ -27,9 +27,10 @@ struct LearnerShape {
   std::string describe() const;
 };
 
-// A new learner of `kind` for the robot's sensors and action box, seeded with `seed`; for the live
-// pace when `live` (the kernel learner's live_training_config()).
-std::unique_ptr<Learner> make_learner(LearnerKind kind, const RobotSpec& robot, std::uint64_t seed, bool live);
+// A new learner of `kind` for the robot's sensors and action box, seeded with `seed`, in its default
+// configuration at either pace (the kernel learner's default searches the local scale, which is
+// all live_training_config() would change).
+std::unique_ptr<Learner> make_learner(LearnerKind kind, const RobotSpec& robot, std::uint64_t seed);
 
 // The name of the learner's kind as model files and the benchmark call it: "kernel", "fido" or
 // "discrete".

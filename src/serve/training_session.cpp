@@ -97,7 +97,7 @@ struct TrainingSession::State {
     if (config.model && std::filesystem::exists(*config.model)) {
       return open_model(*config.model, spec);
     }
-    return make_learner(config.learner, spec, config.seed, config.pace == Pace::live);
+    return make_learner(config.learner, spec, config.seed);
   }
 
   // --- Learner thread -------------------------------------------------------------------------

@@ -116,21 +116,34 @@ TEST(LivePerson, TheExploreModeIsTheLoops) {
   EXPECT_GE(differ, 1u);
 }
 
-// With no rule asked for, each learner runs with default_credit_rule's: the same run as with
-// that rule named, and another than with the other rule.
-TEST(LivePerson, TheLiveBenchTrainsTheKernelLearnerWithItsLiveConfig) {
-  const testing::CopyTask probe;
-  const auto live = make_live_learner({LearnerKind::kernel}, probe.spec(), 4);
-  const auto* kernel = dynamic_cast<const KernelQLearner*>(live.get());
-  ASSERT_NE(kernel, nullptr);
-  const KernelQLearnerConfig expected = live_training_config(kernel_config(probe.spec(), Ablation::none, 4));
-  EXPECT_EQ(kernel->config().local_variance_scales, expected.local_variance_scales);
-  EXPECT_EQ(kernel->config().local_variance_scales.size(), 4u);
-  const auto fido = make_live_learner({LearnerKind::fido}, probe.spec(), 4);
-  EXPECT_NE(dynamic_cast<const ControlSystem*>(fido.get()), nullptr);
-  EXPECT_THROW(make_live_learner({LearnerKind::kernel, Ablation::replay}, probe.spec(), 4), std::invalid_argument);
+// The live bench trains the learner its lockstep column trains, ablations included: each run of
+// the kernel learner with its local scale fixed (kernel-no-scale) is run_live's with
+// make_learner's, and differs from the default's, whose scale is searched.
+TEST(LivePerson, TheLiveBenchTrainsTheLearnerItsLockstepColumnTrains) {
+  BenchConfig config = copy_config(1);
+  config.learners = {{LearnerKind::kernel}, {LearnerKind::kernel, Ablation::scale}};
+  config.runs = 4;
+  config.cap = 60;
+  const LiveBenchResult result = run_live_bench(config, LivePersonConfig{});
+  const LivePairSummary* searched = result.find("copy", "kernel");
+  const LivePairSummary* fixed = result.find("copy", learner_name({LearnerKind::kernel, Ablation::scale}));
+  ASSERT_NE(searched, nullptr);
+  ASSERT_NE(fixed, nullptr);
+  std::size_t differ = 0;
+  for (std::size_t run = 0; run < config.runs; ++run) {
+    const std::uint64_t seed = config.base_seed + run;
+    testing::CopyTask task;
+    const auto learner = make_learner({LearnerKind::kernel, Ablation::scale}, task.spec(), seed);
+    const LiveRunResult alone = run_live(task, *learner, LivePersonConfig{}, config.cap, seed);
+    EXPECT_EQ(fixed->rewards[run], alone.rewards) << "run " << run;
+    EXPECT_EQ(fixed->seconds[run], alone.seconds) << "run " << run;
+    differ += searched->seconds[run] != fixed->seconds[run];
+  }
+  EXPECT_GE(differ, 1u);
 }
 
+// With no rule asked for, each learner runs with default_credit_rule's: the same run as with
+// that rule named, and another than with the other rule.
 TEST(LivePerson, EachLearnerHasItsDefaultCreditRule) {
   for (const LearnerKind kind : {LearnerKind::kernel, LearnerKind::fido}) {
     testing::CopyTask probe;

@@ -783,8 +783,7 @@ TEST(TrainingSessionLive, TheCreditRuleIsTheOneAskedForOrTheLearnersDefault) {
 }
 
 TEST(TrainingSessionLive, ANewKernelModelSearchesTheLocalScaleAtEitherPace) {
-  // live_training_config() for a new kernel learner in live pace, the default config otherwise:
-  // both search the local scale.
+  // A new kernel learner has the default config at either pace, and it searches the local scale.
   for (const Pace pace : {Pace::live, Pace::lockstep}) {
     TempDir dir;
     RobotLog log;

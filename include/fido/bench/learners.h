@@ -107,10 +107,6 @@ DiscreteQLearnerConfig discrete_config(const sim::TaskSpec& task, std::uint64_t 
 // have (check_spec), or when the task's spec is not a valid learner config.
 std::unique_ptr<Learner> make_learner(const LearnerSpec& spec, const sim::TaskSpec& task,
                                       std::uint64_t seed);
-// The same for live training (the simulated person of bench/live.h): the kernel learner's config
-// is live_training_config(kernel_config(...)), as `fido serve --pace live` makes it.
-std::unique_ptr<Learner> make_live_learner(const LearnerSpec& spec, const sim::TaskSpec& task,
-                                           std::uint64_t seed);
 
 // One line describing the discrete learner's settings (they are printed with the results).
 std::string discrete_settings_text();
