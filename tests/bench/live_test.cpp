@@ -11,8 +11,6 @@
 
 #include "bench/fake_tasks.h"
 #include "fido/bench/learners.h"
-#include "fido/control_system.h"
-#include "fido/kernel_q_learner.h"
 
 namespace fido::bench {
 namespace {
