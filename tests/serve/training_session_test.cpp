@@ -114,10 +114,13 @@ TEST(TrainingSession, BadRewardsChangeNothing) {
 
 TEST(TrainingSession, RewardsAreRefusedOutsideTrainModeAndBeforeAFirstAction) {
   RobotLog log;
-  TrainingSession session(std::make_unique<ScriptedRobot>(log), frozen(Mode::paused));
-  EXPECT_THROW(session.reward(0.5), CommandRefused);  // paused
-  session.set_mode(Mode::run);
+  // The loop's first step comes at once, in whatever mode is set by then. Starting in run mode and
+  // waiting for that step's action keeps a quick switch to train from landing before it.
+  TrainingSession session(std::make_unique<ScriptedRobot>(log), frozen(Mode::run));
+  wait_for_an_action(session);
   EXPECT_THROW(session.reward(0.5), CommandRefused);  // run
+  session.set_mode(Mode::paused);
+  EXPECT_THROW(session.reward(0.5), CommandRefused);  // paused
   session.set_mode(Mode::train);
   // The clock is frozen: no train action has been taken since the switch.
   EXPECT_THROW(session.reward(0.5), CommandRefused);
