@@ -124,8 +124,12 @@ test('"Unplug motor 2" unplugs it: the world says so, the button is disabled and
   const w = await waitFor('motor 2 unplugged', async () => { const x = await worldNow(base); return x.plugged[1] === false ? x : false; });
   assert.deepEqual(w.plugged, [true, false, true]);
   assert.deepEqual(w.wheels.map((x) => x.plugged), [true, false, true]);
-  await page.waitForFunction(() => document.getElementById('unplug-2').disabled, null, { timeout: 3000 });
-  assert.equal(await page.textContent('#unplug-2'), 'motor 2 unplugged');
+  // The click disables the button at once (pending); its label changes when the new world reaches
+  // the page, which may be later.
+  await page.waitForFunction(() => {
+    const b = document.getElementById('unplug-2');
+    return b.disabled && b.textContent === 'motor 2 unplugged';
+  }, null, { timeout: 3000 });
   assert.equal(await page.isDisabled('#unplug-1'), false);
   assert.equal(await page.isDisabled('#unplug-3'), false);
   await page.waitForFunction(() => document.getElementById('world').dataset.wheelsUnplugged === '1', null, { timeout: 3000 });

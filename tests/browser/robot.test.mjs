@@ -39,6 +39,10 @@ const barsOnPage = (p) => p.evaluate(() => {
 const valuesOf = (bars) => [...bars.sensors, ...bars.actuators].map((b) => b.value).join(' ');
 const valuesIn = (st) => [...st.sensors, ...st.actuators].map((d) => (d.value == null ? '' : String(d.value))).join(' ');
 const sensorValuesOf = (bars) => bars.sensors.map((b) => b.value).join(' ');
+// Waiting for a reward and held: the session reports the wait from the batch's last action on,
+// and stops the robot one step later, so the actuators' values change once more before the bars
+// hold still.
+const held = (st) => st.waiting_for_reward === true && st.actuators.every((d) => d.value === d.stop);
 // The page writes a minus sign; the labels are the range's numbers, rounded to 4 digits.
 const labelNumber = (t) => Number(t.replace('−', '-'));
 
@@ -99,8 +103,8 @@ test('rewards from the page\'s buttons count, and the bars show each new reading
   const r0 = (await status(base)).rewards;
   const seen = [];
   for (let i = 1; i <= 4; i++) {
-    // --actions-per-reward 1: after each action the robot stops and waits; the bars hold still
-    const s = await statusWhere(base, 'waiting for reward', (st) => st.waiting_for_reward === true && st.rewards === r0 + i - 1);
+    // --actions-per-reward 1: after each action the robot stops and waits; then the bars hold still
+    const s = await statusWhere(base, 'waiting for reward, stopped', (st) => held(st) && st.rewards === r0 + i - 1);
     const want = valuesIn(s);
     await waitFor(`the bars to show ${want}`, async () => valuesOf(await barsOnPage(page)) === want, 3000);
     seen.push(sensorValuesOf(await barsOnPage(page)));
@@ -116,7 +120,7 @@ test('rewards from the page\'s buttons count, and the bars show each new reading
   assert.ok(new Set(seen).size >= 2, 'the sensor bars changed between the actions: ' + JSON.stringify(seen));
 
   // the bar is drawn where the value is: a fill from 0 (or the range's end nearest it) to the value
-  const st = await statusWhere(base, 'waiting for reward', (x) => x.waiting_for_reward === true);
+  const st = await statusWhere(base, 'waiting for reward, stopped', held);
   await waitFor('the bars to settle', async () => valuesOf(await barsOnPage(page)) === valuesIn(st), 3000);
   const bars = await barsOnPage(page);
   st.sensors.forEach((d, i) => {
