@@ -347,6 +347,8 @@ BENCHMARK(BM_Kernel_RewardFullMemory)
     ->Args({4, 2, 128, 1, 1})
     ->Args({4, 2, 128, 1, 0})
     ->Args({4, 3, 128, 1, 0})
+    ->Args({4, 2, 256, 1, 1})  // memories the live pace may want (docs/live-training.md, "Memory")
+    ->Args({4, 2, 384, 1, 1})
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond);
 
