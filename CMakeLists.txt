@@ -73,6 +73,7 @@ add_library(fido
   src/rl/discrete/discrete_q_learner_io.cpp
   src/rl/kernel/action_search.cpp
   src/rl/kernel/combined_kernel.cpp
+  src/rl/kernel/credit_assignment.cpp
   src/rl/kernel/hyperparameter_search.cpp
   src/rl/kernel/incremental_cholesky.cpp
   src/rl/kernel/kernel_memory_bound.cpp

@@ -54,6 +54,17 @@ namespace fido {
 // two levels per dimension.
 inline constexpr std::size_t kKernelMaxActionDims = 12;
 
+// The most transitions one KernelQLearner::learn_credited() call takes.
+inline constexpr std::size_t kKernelMaxCreditGroup = 64;
+
+// One transition of a late reward's credit window (KernelQLearner::learn_credited): what was done,
+// and its prior probability of being the transition the reward rates (its delay weight, > 0; a
+// group's weights are normalised to sum to 1).
+struct CreditedTransition {
+  std::span<const double> state, action, next_state;
+  double weight = 1.0;
+};
+
 struct KernelQLearnerConfig {
   std::size_t state_dims = 0;
   std::vector<double> action_min, action_max;  // the box of allowed actions; min < max per dim
@@ -135,6 +146,20 @@ class KernelQLearner final : public Learner {
           std::span<const double>(action.begin(), action.size()), reward,
           std::span<const double>(new_state.begin(), new_state.size()));
   }
+  // Learns a reward that rates one transition of `group` without saying which: a person's late
+  // reward over its credit window (fido::DelayedCredit's rule `mixture`, docs/live-training.md).
+  // Each member becomes a point of the memory that learns the whole reward and counts for rho of
+  // an observation (its noise variance is divided by rho). rho starts at the member's normalised
+  // weight; after the group, every group in the memory re-estimates its members' rho under the
+  // model fitted to everything outside it (expectation-maximisation), so a reward's credit moves to
+  // the member the rest of the data explain. reward_noise (finite, > 0) is the sd of the person's
+  // reward around what the model expects. Members learn oldest first, each as learn() would, except
+  // that the change detector does not see them. Costs about n^3 / 6 multiply-adds more than learn()
+  // for n points in memory, and a factorisation when a responsibility moves. Throws
+  // std::invalid_argument, changing nothing, for an empty group, more than kKernelMaxCreditGroup
+  // members, a member that learn() would refuse, a weight that is not finite and > 0, or a bad
+  // reward or reward_noise.
+  void learn_credited(std::span<const CreditedTransition> group, double reward, double reward_noise = 0.2);
   void reset() override;
   LearnerStats stats() const override;
 

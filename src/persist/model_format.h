@@ -29,7 +29,9 @@ namespace fido::persist {
 // wrote it (Provenance, learner_io.h). Version 3: the kernel learner's shared action weight
 // (KernelQLearnerConfig::shared_action_weights and its grid index). Version 4: the kernel
 // learner's searched local scale (local_variance_scales, local_variance_prior_width, its index).
-inline constexpr std::uint32_t kFormatVersion = 4;
+// Version 5: the kernel learner's credit groups (KernelQLearner::learn_credited): each point's
+// noise scale, credit weight and group, the next group, and the search snapshot's noise scales.
+inline constexpr std::uint32_t kFormatVersion = 5;
 inline constexpr std::size_t kFrameHeaderBytes = 24;  // magic, version, kind, payload size
 inline constexpr std::size_t kFrameTrailerBytes = 4;  // CRC-32
 

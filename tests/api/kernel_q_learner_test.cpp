@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -208,6 +209,116 @@ TEST(KernelQLearner, LearnTakesAnObservedExperienceAndKeepsThePendingAction) {
   b.learn({0.3}, {5.0}, 1.0, {0.3});  // out of the box: clamped to 1
   EXPECT_NEAR(b.best_action({0.3})[0], 1.0, 0.05);
   (void)chosen;
+}
+
+TEST(KernelQLearner, LearnCreditedOfOneTransitionIsLearn) {
+  // A group of one: noise scale 1, no E-step; without the change detector the same learning.
+  KernelQLearnerConfig c = small_config(3);
+  c.change_window = 0;
+  KernelQLearner a(c), b(c);
+  fido::Rng world(8);
+  for (int i = 0; i < 40; ++i) {
+    const std::vector<double> s = {world.uniform(-1, 1)}, u = {world.uniform(0, 1)}, next = {world.uniform(-1, 1)};
+    const double r = world.uniform(-1, 1);
+    a.learn(s, u, r, next);
+    const fido::CreditedTransition t{s, u, next, 0.37};
+    b.learn_credited(std::span(&t, 1), r);
+  }
+  for (double s : {-0.8, 0.1, 0.6}) {
+    for (double u : {0.0, 0.4, 0.9}) {
+      EXPECT_EQ(a.predict({s}, {u}).mean, b.predict({s}, {u}).mean);
+      EXPECT_EQ(a.predict({s}, {u}).sd, b.predict({s}, {u}).sd);
+    }
+    EXPECT_EQ(a.best_action({s}), b.best_action({s}));
+  }
+  EXPECT_EQ(a.stats().rewards, b.stats().rewards);
+}
+
+// The immediate reward of the credit test: state-independent, best at action 0.8.
+double credit_truth(double u) { return 1 - 4 * (u - 0.8) * (u - 0.8); }
+
+// The root-mean-square error of the learner's Q against credit_truth (discount 0: Q is the
+// immediate reward) over a grid of states and actions.
+double credit_error(const KernelQLearner& l) {
+  double sum = 0;
+  int count = 0;
+  for (double s = -0.9; s <= 0.9; s += 0.3) {
+    for (double u = 0.0; u <= 1.0; u += 0.1) {
+      const double e = l.predict({s}, {u}).mean - credit_truth(u);
+      sum += e * e;
+      ++count;
+    }
+  }
+  return std::sqrt(sum / count);
+}
+
+TEST(KernelQLearner, LearnCreditedFindsWhichTransitionARewardRatesOverManySeeds) {
+  // Each late reward rates one of three transitions of equal delay weight. Learning it as a
+  // mixture (learn_credited) against every transition learning the whole reward (learn() each, the
+  // credit rule `full`), after 10 rewards of one transition each. Measured over seeds 1-12: the
+  // mixture's error is below full's on every seed, 0.04-0.50 of it (median 0.08).
+  int better = 0;
+  std::vector<double> ratios;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    KernelQLearnerConfig c = small_config(seed);
+    c.discount = 0;
+    KernelQLearner mixture(c), full(c);
+    fido::Rng world(500 + seed);
+    for (int i = 0; i < 10; ++i) {
+      const std::vector<double> s = {world.uniform(-1, 1)}, u = {world.uniform(0, 1)};
+      mixture.learn(s, u, credit_truth(u[0]), s);
+      full.learn(s, u, credit_truth(u[0]), s);
+    }
+    for (int g = 0; g < 25; ++g) {
+      std::vector<std::vector<double>> states, actions;
+      for (int j = 0; j < 3; ++j) {
+        states.push_back({world.uniform(-1, 1)});
+        actions.push_back({world.uniform(0, 1)});
+      }
+      const auto rated = static_cast<std::size_t>(world.uniform(0, 3));
+      const double r = credit_truth(actions[std::min<std::size_t>(rated, 2)][0]);
+      std::vector<fido::CreditedTransition> group;
+      for (std::size_t j = 0; j < 3; ++j) {
+        group.push_back({states[j], actions[j], states[j], 1.0});
+        full.learn(states[j], actions[j], r, states[j]);
+      }
+      mixture.learn_credited(group, r);
+    }
+    const double ratio = credit_error(mixture) / credit_error(full);
+    ratios.push_back(ratio);
+    better += ratio < 1;
+  }
+  std::sort(ratios.begin(), ratios.end());
+  EXPECT_GE(better, 11) << "seeds where the mixture learns the response better";
+  EXPECT_LT(ratios[6], 0.3) << "median error ratio, mixture / full";
+}
+
+TEST(KernelQLearner, LearnCreditedRejectsBadGroupsAndChangesNothing) {
+  KernelQLearner l(small_config());
+  l.learn({0.1}, {0.5}, 0.5, {0.2});
+  const auto before = l.to_bytes();
+  const std::vector<double> s = {0.1}, u = {0.5}, wide = {0.5, 0.5}, bad = {NAN};
+  const fido::CreditedTransition good{s, u, s, 0.5};
+  const auto rejects = [&](std::vector<fido::CreditedTransition> group, double r, double noise, const char* why) {
+    EXPECT_THROW(l.learn_credited(group, r, noise), std::invalid_argument) << why;
+  };
+  rejects({}, 1.0, 0.2, "an empty group");
+  rejects(std::vector<fido::CreditedTransition>(fido::kKernelMaxCreditGroup + 1, good), 1.0, 0.2, "too many");
+  rejects({good, {s, u, s, 0.0}}, 1.0, 0.2, "a weight of 0");
+  rejects({good, {s, u, s, -0.5}}, 1.0, 0.2, "a negative weight");
+  rejects({good, {s, u, s, NAN}}, 1.0, 0.2, "a NaN weight");
+  rejects({good, {s, u, s, INFINITY}}, 1.0, 0.2, "an infinite weight");
+  rejects({good, {s, wide, s, 0.5}}, 1.0, 0.2, "a second member's action of the wrong size");
+  rejects({good, {s, bad, s, 0.5}}, 1.0, 0.2, "a NaN action");
+  rejects({good, {bad, u, s, 0.5}}, 1.0, 0.2, "a NaN state");
+  rejects({good, {s, u, wide, 0.5}}, 1.0, 0.2, "a next state of the wrong size");
+  rejects({good}, NAN, 0.2, "a NaN reward");
+  rejects({good}, 1e7, 0.2, "a reward too large");
+  rejects({good}, 1.0, 0.0, "reward noise 0");
+  rejects({good}, 1.0, NAN, "NaN reward noise");
+  EXPECT_EQ(l.to_bytes(), before);
+  EXPECT_NO_THROW(l.learn_credited(std::vector<fido::CreditedTransition>(fido::kKernelMaxCreditGroup, good), 1.0));
+  EXPECT_EQ(l.stats().rewards, 1 + fido::kKernelMaxCreditGroup);
 }
 
 TEST(KernelQLearner, PredictGivesTheModelsQAndChangesNothing) {

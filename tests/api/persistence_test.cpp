@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 #include <system_error>
+#include <type_traits>
 #include <vector>
 
 #include "fido/control_system.h"
@@ -22,6 +23,7 @@
 #include "fido/errors.h"
 #include "fido/learner.h"
 #include "fido/rng.h"
+#include "persist/model_format.h"
 
 #include "support/drive.h"
 #include "support/learners.h"
@@ -192,11 +194,36 @@ L make(std::uint64_t seed = 5) {
   return L(Kind<L>::config(seed));
 }
 
-// 120 rewards: past two architecture-search steps and a wrapped replay ring.
+// 120 rewards: past two architecture-search steps and a wrapped replay ring. The kernel learner's
+// last 24 are 6 late rewards over credit groups of 4 (learn_credited), so that its file holds
+// noise scales, weights and groups the E-step has moved.
 template <class L>
 L trained(std::uint64_t seed = 5) {
   L learner = make<L>(seed);
-  drive(learner, kStateDims, 1000 + seed, 120);
+  constexpr bool kernel = std::is_same_v<L, fido::KernelQLearner>;
+  drive(learner, kStateDims, 1000 + seed, kernel ? 96 : 120);
+  if constexpr (kernel) {
+    fido::Rng world(2000 + seed);
+    const auto draw = [&] {
+      std::vector<double> v(kStateDims);
+      for (double& x : v) x = world.uniform(-1.0, 1.0);
+      return v;
+    };
+    const std::vector<double> lo = learner.config().action_min, hi = learner.config().action_max;
+    for (int g = 0; g < 6; ++g) {
+      std::vector<std::vector<double>> states, actions, nexts;
+      for (int j = 0; j < 4; ++j) {
+        states.push_back(draw());
+        std::vector<double> a(lo.size());
+        for (std::size_t d = 0; d < a.size(); ++d) a[d] = world.uniform(lo[d], hi[d]);
+        actions.push_back(a);
+        nexts.push_back(draw());
+      }
+      std::vector<fido::CreditedTransition> group;
+      for (int j = 0; j < 4; ++j) group.push_back({states[j], actions[j], nexts[j], j == 0 ? 0.1 : 0.3});
+      learner.learn_credited(group, world.uniform(-1.0, 1.0));
+    }
+  }
   return learner;
 }
 
@@ -374,8 +401,8 @@ TYPED_TEST(Persistence, OurChecksumAgreesWithTheTrailer) {
   Bytes bytes = trained<TypeParam>().to_bytes();
   const std::uint32_t stored = read_u32(bytes, bytes.size() - 4);
   EXPECT_EQ(crc32_ieee(std::span<const std::uint8_t>(bytes.data(), bytes.size() - 4)), stored);
-  EXPECT_EQ(read_u32(bytes, 8), 4u) << "format version";
-  const Bytes same = with_version(bytes, 4);
+  EXPECT_EQ(read_u32(bytes, 8), fido::persist::kFormatVersion) << "format version";
+  const Bytes same = with_version(bytes, fido::persist::kFormatVersion);
   EXPECT_EQ(same, bytes);
   EXPECT_NO_THROW(TypeParam::from_bytes(same));
 }
@@ -451,7 +478,8 @@ TYPED_TEST(Persistence, ConfigEditsWithAValidChecksumLoadAUsableLearnerOrNone) {
 
 TYPED_TEST(Persistence, NewerVersionIsRejected) {
   const Bytes good = trained<TypeParam>().to_bytes();
-  for (std::uint32_t v : {5u, 17u, 0xFFFFFFFFu}) {
+  const std::uint32_t next = fido::persist::kFormatVersion + 1;
+  for (std::uint32_t v : {next, 17u, 0xFFFFFFFFu}) {
     const Bytes newer = with_version(good, v);
     const std::string m =
         model_error_of([&] { TypeParam::from_bytes(newer); }, "version " + std::to_string(v));
@@ -461,7 +489,7 @@ TYPED_TEST(Persistence, NewerVersionIsRejected) {
   }
   TempDir dir;
   const fs::path file = dir / "from_the_future.fido";
-  write_file(file, with_version(good, 5));
+  write_file(file, with_version(good, next));
   const std::string m = model_error_of([&] { TypeParam::load(file); }, "newer file");
   EXPECT_TRUE(m.starts_with(file.string())) << m;
   EXPECT_TRUE(contains(m, "newer")) << m;

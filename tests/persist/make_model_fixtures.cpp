@@ -216,6 +216,31 @@ void kernel_q_learner_fixtures(const fs::path& dir) {
   local.seed = 17;
   local.memory_capacity = 40;
   make("2x2_local_scale", fido::live_training_config(local), 60, true);
+
+  // Since version 5: credit groups (learn_credited), as the live pace's rule mixture makes them:
+  // 14 groups of 3-5 transitions after 10 lockstep rewards, in a memory of 40, so that groups
+  // have been cut by the oldest leaving and a sweep runs on a snapshot; an action pending.
+  fido::KernelQLearnerConfig credited = local;
+  credited.seed = 23;
+  fido::KernelQLearner l(credited);
+  train(l, 2, 323, 10, false);
+  fido::Rng world(324);
+  for (int g = 0; g < 14; ++g) {
+    const std::size_t members = 3 + static_cast<std::size_t>(g % 3);
+    std::vector<std::vector<double>> states, actions, nexts;
+    std::vector<fido::CreditedTransition> group;
+    for (std::size_t j = 0; j < members; ++j) {
+      states.push_back(random_state(world, 2));
+      actions.push_back(random_state(world, 2));
+      nexts.push_back(random_state(world, 2));
+    }
+    for (std::size_t j = 0; j < members; ++j) {
+      group.push_back({states[j], actions[j], nexts[j], j == 0 || j + 1 == members ? 0.05 : 0.3});
+    }
+    l.learn_credited(group, world.uniform(-1.0, 1.0));
+  }
+  l.choose_action(random_state(world, 2));
+  write_fixture(dir, "kernel_q_learner", "2x2_credited", l, 2, true);
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 
 #include <Eigen/Cholesky>
 
+#include "fido/assert.h"
+
 namespace fido::rl::kernel {
 
 using Eigen::Index;
@@ -57,12 +59,13 @@ GridIndex HyperparameterAxes::start() const {
 double log_posterior(const KernelShape& shape, const HyperparameterAxes& axes, const Hyperparameters& h,
                      const Eigen::Ref<const Eigen::MatrixXd>& inputs,
                      const Eigen::Ref<const Eigen::VectorXd>& targets, Eigen::MatrixXd& gram,
-                     Eigen::VectorXd& scratch) {
+                     Eigen::VectorXd& scratch, const Eigen::Ref<const Eigen::VectorXd>& noise_scales) {
   const Index n = inputs.cols();
+  FIDO_ASSERT(noise_scales.size() == 0 || noise_scales.size() == n);
   auto a = gram.topLeftCorner(n, n);
   for (Index j = 0; j < n; ++j) {
     for (Index i = j; i < n; ++i) a(i, j) = kernel(shape, h, inputs.col(i).data(), inputs.col(j).data());
-    a(j, j) += h.noise_variance;
+    a(j, j) += noise_scales.size() == 0 ? h.noise_variance : h.noise_variance * noise_scales(j);
   }
   Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(a);
   if (llt.info() != Eigen::Success) return -std::numeric_limits<double>::infinity();
@@ -112,6 +115,7 @@ HyperparameterSearch::HyperparameterSearch(const KernelShape& shape, Hyperparame
   sweep_.scores.reserve(kMaxCandidates);
   sweep_.inputs.resize(static_cast<Index>(shape.input_dims()), static_cast<Index>(capacity));
   sweep_.targets.resize(static_cast<Index>(capacity));
+  sweep_.noise_scales.resize(static_cast<Index>(capacity));
 }
 
 void HyperparameterSearch::reset() {
@@ -154,8 +158,9 @@ void HyperparameterSearch::begin_sweep(bool hold_action_length) {
 }
 
 double HyperparameterSearch::score(const GridIndex& index, const Eigen::Ref<const Eigen::MatrixXd>& inputs,
-                                   const Eigen::Ref<const Eigen::VectorXd>& targets) {
-  return log_posterior(shape_, axes_, axes_.at(index), inputs, targets, gram_, scratch_);
+                                   const Eigen::Ref<const Eigen::VectorXd>& targets,
+                                   const Eigen::Ref<const Eigen::VectorXd>& noise_scales) {
+  return log_posterior(shape_, axes_, axes_.at(index), inputs, targets, gram_, scratch_, noise_scales);
 }
 
 bool HyperparameterSearch::finish_sweep() {
@@ -181,24 +186,28 @@ bool HyperparameterSearch::step(const TransitionModel& model, bool hold_action_l
       return false;
     }
     if (n <= kFullSweepPoints) {
-      for (const GridIndex& c : sweep_.candidates) sweep_.scores.push_back(score(c, model.inputs(), model.targets()));
+      for (const GridIndex& c : sweep_.candidates) {
+        sweep_.scores.push_back(score(c, model.inputs(), model.targets(), model.noise_scales()));
+      }
       return finish_sweep();
     }
     const auto points = static_cast<Index>(n);
     sweep_.points = n;
     sweep_.inputs.leftCols(points) = model.inputs();
     sweep_.targets.head(points) = model.targets();
+    sweep_.noise_scales.head(points) = model.noise_scales();
   }
   const auto points = static_cast<Index>(sweep_.points);
   const GridIndex& next = sweep_.candidates[sweep_.scores.size()];
-  sweep_.scores.push_back(score(next, sweep_.inputs.leftCols(points), sweep_.targets.head(points)));
+  sweep_.scores.push_back(score(next, sweep_.inputs.leftCols(points), sweep_.targets.head(points),
+                                sweep_.noise_scales.head(points)));
   if (sweep_.scores.size() < sweep_.candidates.size()) return false;
   return finish_sweep();
 }
 
 bool HyperparameterSearch::restore(const GridIndex& centre, std::vector<GridIndex> candidates,
                                    std::vector<double> scores, const Eigen::MatrixXd& inputs,
-                                   const Eigen::VectorXd& targets) {
+                                   const Eigen::VectorXd& targets, const Eigen::VectorXd& noise_scales) {
   const auto fits = [&](const GridIndex& index) {
     for (std::size_t axis = 0; axis < kAxes; ++axis) {
       if (index[axis] >= axes_.axis_size(axis)) return false;
@@ -208,7 +217,8 @@ bool HyperparameterSearch::restore(const GridIndex& centre, std::vector<GridInde
   if (!fits(centre) || candidates.size() > kMaxCandidates || scores.size() >= std::max<std::size_t>(candidates.size(), 1) ||
       static_cast<std::size_t>(inputs.cols()) > capacity_ ||
       (inputs.cols() > 0 && inputs.rows() != static_cast<Index>(shape_.input_dims())) ||
-      targets.size() != inputs.cols() || (!candidates.empty() && inputs.cols() == 0)) {
+      targets.size() != inputs.cols() || noise_scales.size() != inputs.cols() ||
+      (!candidates.empty() && inputs.cols() == 0)) {
     return false;
   }
   for (const GridIndex& c : candidates) {
@@ -222,6 +232,7 @@ bool HyperparameterSearch::restore(const GridIndex& centre, std::vector<GridInde
   sweep_.points = static_cast<std::size_t>(inputs.cols());
   sweep_.inputs.leftCols(inputs.cols()) = inputs;
   sweep_.targets.head(targets.size()) = targets;
+  sweep_.noise_scales.head(noise_scales.size()) = noise_scales;
   return true;
 }
 

@@ -72,11 +72,13 @@ struct HyperparameterAxes {
 };
 
 // The log posterior (up to a constant) of hyperparameters h for targets y at inputs x (one
-// column each), using `gram` (at least n x n) as scratch.
+// column each), using `gram` (at least n x n) as scratch. noise_scales: each point's multiplier of
+// the noise variance (TransitionModel::noise_scale), or empty for 1 everywhere.
 double log_posterior(const KernelShape& shape, const HyperparameterAxes& axes, const Hyperparameters& h,
                      const Eigen::Ref<const Eigen::MatrixXd>& inputs,
                      const Eigen::Ref<const Eigen::VectorXd>& targets, Eigen::MatrixXd& gram,
-                     Eigen::VectorXd& scratch);
+                     Eigen::VectorXd& scratch,
+                     const Eigen::Ref<const Eigen::VectorXd>& noise_scales = Eigen::VectorXd());
 
 // ln p(y) for the model that ignores the inputs: y ~ N(0, t 1 1^T + noise I), one unknown
 // constant of prior variance t on top of the noise, at the t that maximises it,
@@ -113,18 +115,21 @@ class HyperparameterSearch {
     std::size_t points = 0;             // the data snapshot's size (0: a one-reward sweep)
     Eigen::MatrixXd inputs;             // input_dims x capacity: the snapshot in its first points
     Eigen::VectorXd targets;            // capacity
+    Eigen::VectorXd noise_scales;       // capacity: the snapshot's, in its first points
   };
   const Sweep& sweep() const { return sweep_; }
   // False when the state does not fit the axes or the capacity.
   bool restore(const GridIndex& centre, std::vector<GridIndex> candidates, std::vector<double> scores,
-               const Eigen::MatrixXd& inputs, const Eigen::VectorXd& targets);
+               const Eigen::MatrixXd& inputs, const Eigen::VectorXd& targets,
+               const Eigen::VectorXd& noise_scales);
 
  private:
   void begin_sweep(bool hold_action_length);
   // Moves to the best candidate scored; true when that is not the centre.
   bool finish_sweep();
   double score(const GridIndex& index, const Eigen::Ref<const Eigen::MatrixXd>& inputs,
-               const Eigen::Ref<const Eigen::VectorXd>& targets);
+               const Eigen::Ref<const Eigen::VectorXd>& targets,
+               const Eigen::Ref<const Eigen::VectorXd>& noise_scales);
 
   KernelShape shape_;
   HyperparameterAxes axes_;

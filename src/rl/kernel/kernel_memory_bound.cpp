@@ -4,6 +4,7 @@
 // memory: the learner, the model's bytes and the copies its writer stages.
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 
 #include "fido/kernel_q_learner.h"
 #include "rl/heap_tally.h"
@@ -46,13 +47,19 @@ std::size_t memory_bound(const KernelQLearnerConfig& c) {
   t.block(c.state_degrees.size() * sizeof(std::size_t));
   t.doubles(c.shared_action_weights.size());
   t.doubles(c.local_variance_scales.size());
-  // TransitionModel: inputs, rewards, next states, targets, alpha, factor and its scratch, k(x),
-  // the Gram matrix for refactoring.
+  // TransitionModel: inputs, rewards, next states, targets, alpha, noise scales, credit weights,
+  // groups, factor and its scratch, k(x), the Gram matrix for refactoring, the E-step's scratch
+  // (a group's m^2 + 2m: m <= kKernelMaxCreditGroup, and a group in memory has at most `cap`).
+  const std::size_t g = kKernelMaxCreditGroup, in_memory = std::min(g, cap);
   t.doubles(dx * cap);
   t.doubles(cap);
   t.doubles(d * cap);
   t.doubles(cap);
   t.doubles(cap);
+  t.doubles(cap);
+  t.doubles(cap);
+  t.block(cap * sizeof(std::uint64_t));
+  t.doubles(in_memory * in_memory + 2 * in_memory);
   t.doubles(cap * cap);
   t.doubles(cap);
   t.doubles(cap);
@@ -64,6 +71,7 @@ std::size_t memory_bound(const KernelQLearnerConfig& c) {
   t.doubles(rl::kernel::kMaxCandidates);
   t.doubles(dx * cap);
   t.doubles(cap);
+  t.doubles(cap);
   // ActionSearch: six per-point vectors, the slope, the table, the grid's means, five actions.
   for (int i = 0; i < 6; ++i) t.doubles(cap);
   t.doubles(m);
@@ -74,6 +82,8 @@ std::size_t memory_bound(const KernelQLearnerConfig& c) {
   for (int i = 0; i < 4; ++i) t.doubles(d);
   for (int i = 0; i < 4; ++i) t.doubles(m);
   t.doubles(dx);
+  t.doubles(g * dx);  // learn_credited()'s checked members
+  t.doubles(g * d);
   t.doubles(w * w);
   t.doubles(w);
   t.doubles(w);
@@ -81,8 +91,8 @@ std::size_t memory_bound(const KernelQLearnerConfig& c) {
   // snapshot (each field a block; a generous 1 KiB for the fixed-size fields and the provenance).
   // And the vectors choose_action() and best_action() return or use.
   for (int i = 0; i < 3; ++i) t.doubles(std::max(d, m));
-  const std::size_t memory_doubles = dx * cap + cap + d * cap + cap + cap * (cap + 1) / 2 + cap;
-  const std::size_t snapshot_doubles = dx * cap + cap;
+  const std::size_t memory_doubles = dx * cap + cap + d * cap + cap + cap * (cap + 1) / 2 + cap + 3 * cap;
+  const std::size_t snapshot_doubles = dx * cap + 2 * cap;
   t.doubles(128 + (memory_doubles + snapshot_doubles + 4 * (d + m) + grids + 2 * rl::kernel::kMaxCandidates) +
           rl::kernel::kAxes * rl::kernel::kMaxCandidates);
   t.doubles(dx * cap);
@@ -91,9 +101,13 @@ std::size_t memory_bound(const KernelQLearnerConfig& c) {
   t.doubles(cap);
   t.doubles(cap * (cap + 1) / 2);
   t.doubles(cap);
+  t.doubles(cap);  // noise scales, credit weights, groups
+  t.doubles(cap);
+  t.block(cap * sizeof(std::uint64_t));
   t.block(rl::kernel::kMaxCandidates * sizeof(rl::kernel::GridIndex));
   t.doubles(rl::kernel::kMaxCandidates);
   t.doubles(dx * cap);
+  t.doubles(cap);
   t.doubles(cap);
   return t.total();
 }

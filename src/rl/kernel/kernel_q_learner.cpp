@@ -78,6 +78,7 @@ void KernelQLearner::Impl::clear() {
   change_statistic = 0;
   change_run = 0;
   rewards = hyperparameter_moves = changes_detected = 0;
+  next_group = 1;
   last_uncertainty = prepared_uncertainty = 1;
   pending = prepared = false;
   // Saved even when unused: a reset learner must save the bytes of a new one.
@@ -172,11 +173,13 @@ void KernelQLearner::Impl::refresh_targets(std::size_t count) {
   model.update_alpha();
 }
 
-void KernelQLearner::Impl::update(double reward) {
+void KernelQLearner::Impl::update(double reward, const kernel::PointCredit& credit, double e_step_noise) {
   // input = [s, u] and next_state are loaded.
   const double y = target(reward, next_state);
-  const bool changed = config.change_window > 0 && detect_change(y);
-  model.add(input, reward, next_state, y);
+  // A group's members learn a reward that only one of them earned: their targets are not evidence
+  // of a changed task (with the detector on, live ping-pong was solved in 2 of 30 runs).
+  const bool changed = config.change_window > 0 && credit.group == 0 && detect_change(y);
+  model.add(input, reward, next_state, y, credit);
   if (changed) {
     // The points since the CUSUM last stood at 0 came after the change: keep those (and this one).
     model.keep_newest(std::max<std::size_t>(1, change_run));
@@ -191,6 +194,7 @@ void KernelQLearner::Impl::update(double reward) {
     model.update_alpha();
     refresh_targets(config.targets_per_reward);
   }
+  if (e_step_noise > 0 && model.reassign_credit(e_step_noise)) model.update_alpha();
   // While the memory is small and its targets flat, they say nothing about the action
   // length-scale (hyperparameter_search.h).
   const bool hold_action_length =
@@ -259,19 +263,23 @@ void KernelQLearner::reward(double reward_value, std::span<const double> new_sta
   m.prepared = true;
 }
 
-void KernelQLearner::learn(std::span<const double> state, std::span<const double> action_value,
-                           double reward_value, std::span<const double> new_state) {
-  Impl& m = *impl_;
-  util::check_reward(kOwner, reward_value);
-  if (action_value.size() != m.config.action_dims()) {
+void KernelQLearner::Impl::check_action(std::span<const double> action_value) const {
+  if (action_value.size() != config.action_dims()) {
     throw std::invalid_argument("KernelQLearner: action has " + std::to_string(action_value.size()) +
-                                " values, expected " + std::to_string(m.config.action_dims()));
+                                " values, expected " + std::to_string(config.action_dims()));
   }
   for (std::size_t d = 0; d < action_value.size(); ++d) {
     if (!std::isfinite(action_value[d])) {
       throw std::invalid_argument("KernelQLearner: action[" + std::to_string(d) + "] is not finite");
     }
   }
+}
+
+void KernelQLearner::learn(std::span<const double> state, std::span<const double> action_value,
+                           double reward_value, std::span<const double> new_state) {
+  Impl& m = *impl_;
+  util::check_reward(kOwner, reward_value);
+  m.check_action(action_value);
   std::vector<double> s(m.config.state_dims);
   m.load_state(state, s, "state");
   m.load_state(new_state, m.next_state, "new_state");
@@ -281,18 +289,54 @@ void KernelQLearner::learn(std::span<const double> state, std::span<const double
   m.update(reward_value);
 }
 
+void KernelQLearner::learn_credited(std::span<const CreditedTransition> group, double reward_value,
+                                    double reward_noise) {
+  Impl& m = *impl_;
+  util::check_reward(kOwner, reward_value);
+  if (group.empty() || group.size() > kKernelMaxCreditGroup) {
+    throw std::invalid_argument("KernelQLearner::learn_credited: the group has " + std::to_string(group.size()) +
+                                " transitions; it must have 1 to " + std::to_string(kKernelMaxCreditGroup));
+  }
+  if (!std::isfinite(reward_noise) || reward_noise <= 0) {
+    throw std::invalid_argument("KernelQLearner::learn_credited: reward_noise is " + std::to_string(reward_noise) +
+                                "; it must be finite and > 0");
+  }
+  // Every member is checked before any learns.
+  const std::size_t dx = m.shape.input_dims(), ds = m.config.state_dims;
+  m.group_inputs.resize(group.size() * dx);
+  m.group_next_states.resize(group.size() * ds);
+  double total = 0;
+  for (std::size_t j = 0; j < group.size(); ++j) {
+    const CreditedTransition& t = group[j];
+    if (!std::isfinite(t.weight) || t.weight <= 0) {
+      throw std::invalid_argument("KernelQLearner::learn_credited: transition " + std::to_string(j) +
+                                  " has weight " + std::to_string(t.weight) + "; it must be finite and > 0");
+    }
+    total += t.weight;
+    m.check_action(t.action);
+    m.load_state(t.state, m.state, "state");
+    m.load_state(t.next_state, m.next_state, "new_state");
+    m.normalise(t.action, m.action);
+    double* x = m.group_inputs.data() + j * dx;
+    std::copy(m.state.begin(), m.state.end(), x);
+    std::copy(m.action.begin(), m.action.end(), x + ds);
+    std::copy(m.next_state.begin(), m.next_state.end(), m.group_next_states.data() + j * ds);
+  }
+  if (!std::isfinite(total)) throw std::invalid_argument("KernelQLearner::learn_credited: the weights' sum is not finite");
+  const std::uint64_t id = m.next_group++;
+  for (std::size_t j = 0; j < group.size(); ++j) {
+    const double weight = group[j].weight / total;
+    const kernel::PointCredit credit{1.0 / std::max(weight, kernel::kMinResponsibility), weight, id};
+    std::copy_n(m.group_inputs.data() + j * dx, dx, m.input.begin());
+    std::copy_n(m.group_next_states.data() + j * ds, ds, m.next_state.begin());
+    m.update(reward_value, credit, j + 1 == group.size() ? reward_noise : 0.0);
+  }
+}
+
 KernelQLearner::QPrediction KernelQLearner::predict(std::span<const double> state,
                                                     std::span<const double> action_value) const {
   const Impl& m = *impl_;
-  if (action_value.size() != m.config.action_dims()) {
-    throw std::invalid_argument("KernelQLearner: action has " + std::to_string(action_value.size()) +
-                                " values, expected " + std::to_string(m.config.action_dims()));
-  }
-  for (std::size_t d = 0; d < action_value.size(); ++d) {
-    if (!std::isfinite(action_value[d])) {
-      throw std::invalid_argument("KernelQLearner: action[" + std::to_string(d) + "] is not finite");
-    }
-  }
+  m.check_action(action_value);
   std::vector<double> x(m.shape.input_dims()), s(m.config.state_dims), u(m.config.action_dims());
   m.load_state(state, s, "state");
   m.normalise(action_value, u);

@@ -30,6 +30,7 @@ struct KernelQLearner::Impl {
   std::uint64_t rewards = 0;
   std::uint64_t hyperparameter_moves = 0;
   std::uint64_t changes_detected = 0;
+  std::uint64_t next_group = 1;    // the credit group of the next learn_credited() (0: none)
   double last_uncertainty = 1;     // sigma / prior sigma at the last chosen action
 
   bool pending = false;            // an action from choose_action() awaits its reward
@@ -40,6 +41,7 @@ struct KernelQLearner::Impl {
 
   // Scratch.
   std::vector<double> input, state, next_state, action;
+  std::vector<double> group_inputs, group_next_states;  // learn_credited(): checked members
   mutable std::vector<double> target_action;
   Eigen::MatrixXd window_gram;  // change_window x change_window
   Eigen::VectorXd window_vector, window_alpha;
@@ -53,8 +55,12 @@ struct KernelQLearner::Impl {
 
   // The fitted-Q target r + discount * max over u' of mu(s', u').
   double target(double reward, std::span<const double> next) const;
-  // Learns from (s, u, r, s'), all checked: the whole of reward() but the next action.
-  void update(double reward);
+  // Learns from (s, u, r, s'), all checked: the whole of reward() but the next action. A point of
+  // a credit group skips the change detector; e_step_noise > 0 (the last member of a group) runs
+  // the E-step of credit assignment with that reward noise after the targets are refreshed.
+  void update(double reward, const rl::kernel::PointCredit& credit = {}, double e_step_noise = 0);
+  // Checks an action argument (size, finite); throws std::invalid_argument.
+  void check_action(std::span<const double> action_value) const;
   // The CUSUM step for the new point (input, target y); true when a change is detected.
   bool detect_change(double y);
   // Refreshes `count` stored targets round-robin (alpha must be current), then alpha.

@@ -112,6 +112,27 @@ void serialize_state(Ar& ar, M& m) {
   ar(targets, "memory targets");
   ar(factor, "memory factor");
   ar(alpha, "memory alpha");
+  // Since version 5: how each point was credited (learn_credited); older files have none.
+  std::vector<double> noise_scales, credit_weights;
+  std::vector<std::uint64_t> groups;
+  if constexpr (!Ar::loading) {
+    noise_scales = columns(m.model.noise_scales());
+    for (std::size_t i = 0; i < m.model.size(); ++i) {
+      credit_weights.push_back(m.model.credit_weight(i));
+      groups.push_back(m.model.group(i));
+    }
+  }
+  ar.since(5, noise_scales, "memory noise scales");
+  ar.since(5, credit_weights, "memory credit weights");
+  ar.since(5, groups, "memory credit groups");
+  ar.since(5, m.next_group, "next credit group");
+  if constexpr (Ar::loading) {
+    if (ar.version() < 5) {
+      noise_scales.assign(rewards.size(), 1.0);
+      credit_weights.assign(rewards.size(), 1.0);
+      groups.assign(rewards.size(), 0);
+    }
+  }
 
   // The hyperparameter search: the grid point in use, and the sweep in progress. A grid index is
   // written as its first five axes (all that version 2 had) and, since version 3, the later axes
@@ -123,7 +144,7 @@ void serialize_state(Ar& ar, M& m) {
   FirstAxes centre{};
   std::vector<FirstAxes> candidates;
   std::vector<std::size_t> centre_later, candidates_later;
-  std::vector<double> scores, snapshot_inputs, snapshot_targets;
+  std::vector<double> scores, snapshot_inputs, snapshot_targets, snapshot_noise_scales;
   if constexpr (!Ar::loading) {
     const auto& sweep = m.search.sweep();
     std::copy_n(m.search.centre().begin(), 5, centre.begin());
@@ -138,6 +159,7 @@ void serialize_state(Ar& ar, M& m) {
     const auto points = static_cast<Index>(sweep.points);
     snapshot_inputs = columns(sweep.inputs.leftCols(points));
     snapshot_targets = columns(sweep.targets.head(points));
+    snapshot_noise_scales = columns(sweep.noise_scales.head(points));
   }
   ar(centre, "hyperparameter grid index");
   ar(candidates, "hyperparameter candidates");
@@ -146,6 +168,10 @@ void serialize_state(Ar& ar, M& m) {
   ar(scores, "hyperparameter scores");
   ar(snapshot_inputs, "hyperparameter snapshot inputs");
   ar(snapshot_targets, "hyperparameter snapshot targets");
+  ar.since(5, snapshot_noise_scales, "hyperparameter snapshot noise scales");
+  if constexpr (Ar::loading) {
+    if (ar.version() < 5) snapshot_noise_scales.assign(snapshot_targets.size(), 1.0);
+  }
 
   if constexpr (Ar::loading) {
     ar.require_finite(jitter, "memory jitter");
@@ -154,14 +180,25 @@ void serialize_state(Ar& ar, M& m) {
                           &snapshot_targets}) {
       finite_values(ar, *v, "a memory value");
     }
+    // A point's noise scale is 1 / its responsibility, which is at least kMinResponsibility.
+    for (const auto* v : {&noise_scales, &snapshot_noise_scales}) {
+      for (double x : *v) {
+        ar.require(x >= 1 && x <= 1 / rl::kernel::kMinResponsibility, "a noise scale is outside [1, 1000]");
+      }
+    }
+    for (double w : credit_weights) ar.require(w > 0 && w <= 1, "a credit weight is outside (0, 1]");
+    ar.require(m.next_group >= 1, "the next credit group is 0");
+    for (std::uint64_t g : groups) ar.require(g < m.next_group, "a credit group is not yet given");
     for (double s : scores) {
       // A score may be -infinity (a candidate whose matrix did not factor), never NaN or +inf.
       ar.require(!std::isnan(s) && s != std::numeric_limits<double>::infinity(), "a hyperparameter score is not valid");
     }
     const std::size_t n = rewards.size();
     ar.require(n <= c.memory_capacity && inputs.size() == n * dx && next_states.size() == n * c.state_dims &&
-                   targets.size() == n && alpha.size() == n,
+                   targets.size() == n && alpha.size() == n && noise_scales.size() == n &&
+                   credit_weights.size() == n && groups.size() == n,
                "the memory does not fit the config");
+    ar.require(snapshot_noise_scales.size() == snapshot_targets.size(), "the hyperparameter snapshot does not fit");
     if (ar.version() < 3) {
       centre_later.assign(kLaterAxes, 0);
       candidates_later.assign(kLaterAxes * candidates.size(), 0);
@@ -189,7 +226,7 @@ void serialize_state(Ar& ar, M& m) {
     if (!m.search.restore(whole(centre, centre_later.data()), std::move(whole_candidates), std::move(scores),
                           snapshot_inputs.empty() ? Eigen::MatrixXd(static_cast<Index>(dx), 0)
                                                   : as_matrix(ar, snapshot_inputs, dx, "the hyperparameter snapshot"),
-                          as_vector(snapshot_targets))) {
+                          as_vector(snapshot_targets), as_vector(snapshot_noise_scales))) {
       ar.fail("the hyperparameter search does not fit the config");
     }
     const Eigen::MatrixXd input_matrix =
@@ -197,7 +234,8 @@ void serialize_state(Ar& ar, M& m) {
     const Eigen::MatrixXd next_matrix = n == 0 ? Eigen::MatrixXd(static_cast<Index>(c.state_dims), 0)
                                                : as_matrix(ar, next_states, c.state_dims, "the memory next states");
     if (!m.model.restore(m.search.current(), jitter, input_matrix, as_vector(rewards), next_matrix,
-                         as_vector(targets), factor, as_vector(alpha))) {
+                         as_vector(targets), factor, as_vector(alpha), as_vector(noise_scales),
+                         as_vector(credit_weights), groups)) {
       ar.fail("the memory's factor is not valid");
     }
   }

@@ -116,6 +116,131 @@ TEST(TransitionModel, DuplicatePointsStillFactor) {
   EXPECT_NEAR(model.mean(x.data()), 1.0, 0.1);
 }
 
+// The dense GP over `model`'s points other than [skip_begin, skip_end), each with its noise scale:
+// the posterior mean and variance of the latent function at x.
+struct Dense {
+  double mean, variance;
+};
+Dense dense_without(const TransitionModel& model, Eigen::Index skip_begin, Eigen::Index skip_end, const double* x) {
+  std::vector<Eigen::Index> kept;
+  for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(model.size()); ++i) {
+    if (i < skip_begin || i >= skip_end) kept.push_back(i);
+  }
+  const auto n = static_cast<Eigen::Index>(kept.size());
+  Eigen::MatrixXd a(n, n);
+  Eigen::VectorXd y(n), k(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = 0; j < n; ++j) {
+      a(i, j) = kernel(kShape, kH, model.input(static_cast<std::size_t>(kept[i])), model.input(static_cast<std::size_t>(kept[j])));
+    }
+    a(i, i) += kH.noise_variance * model.noise_scale(static_cast<std::size_t>(kept[i]));
+    y(i) = model.target(static_cast<std::size_t>(kept[i]));
+    k(i) = kernel(kShape, kH, model.input(static_cast<std::size_t>(kept[i])), x);
+  }
+  const Eigen::LLT<Eigen::MatrixXd> llt(a);
+  return {k.dot(llt.solve(y)), kernel(kShape, kH, x, x) - k.dot(llt.solve(k))};
+}
+
+TEST(TransitionModel, PerPointNoiseScalesEnterTheFactor) {
+  // A point of noise scale s has noise variance noise * s: against the dense GP, as above.
+  TransitionModel model(kShape, 12, kH);
+  Rng rng(31);
+  for (std::size_t i = 0; i < 12; ++i) {
+    const auto x = random_point(rng, 4);
+    const double scale = 1.0 + static_cast<double>(i % 4) * 7.0;
+    model.add(x, 0.1, random_point(rng, 2), std::cos(3 * x[0]) * x[3], {scale, 0.5, i < 6 ? 0u : 3u});
+  }
+  model.update_alpha();
+  for (int t = 0; t < 5; ++t) {
+    const auto x = random_point(rng, 4);
+    const Dense d = dense_without(model, 0, 0, x.data());
+    EXPECT_NEAR(model.mean(x.data()), d.mean, 1e-9);
+    EXPECT_NEAR(model.variance(x.data()), d.variance, 1e-9);
+  }
+  // Scales changed in place take effect when the model factors again.
+  for (std::size_t i = 0; i < 12; ++i) model.set_noise_scale(i, 2.0);
+  model.factor_again();
+  model.update_alpha();
+  const auto x = random_point(rng, 4);
+  EXPECT_NEAR(model.mean(x.data()), dense_without(model, 0, 0, x.data()).mean, 1e-9);
+}
+
+TEST(TransitionModel, ReassignCreditMatchesTheLeaveGroupOutPosterior) {
+  // 10 points alone, then a group of 4 (id 7) and one of 3 (id 8), each member with its delay
+  // weight w and noise scale 1 / w; targets hold a discounted next value beside the reward.
+  TransitionModel model(kShape, 30, kH);
+  Rng rng(41);
+  const auto response = [](const std::vector<double>& x) { return std::sin(2 * x[0]) * x[2] + 0.4 * x[3]; };
+  for (int i = 0; i < 10; ++i) {
+    const auto x = random_point(rng, 4);
+    model.add(x, response(x), random_point(rng, 2), response(x) + 0.1);
+  }
+  const std::vector<std::vector<double>> weights = {{0.1, 0.4, 0.4, 0.1}, {0.5, 0.3, 0.2}};
+  const double rewards[] = {0.6, -0.3};
+  for (std::size_t g = 0; g < 2; ++g) {
+    for (double w : weights[g]) {
+      const auto x = random_point(rng, 4);
+      model.add(x, rewards[g], random_point(rng, 2), rewards[g] + 0.25 * x[1], {1 / w, w, 7 + g});
+    }
+  }
+  model.update_alpha();
+  const double sd = 0.2;
+  // Expected: rho_j ∝ w_j N(r; m_j, v_j + sd^2) from the dense GP without the group.
+  std::vector<double> expected;
+  Eigen::Index begin = 10;
+  for (std::size_t g = 0; g < 2; ++g) {
+    const auto m = static_cast<Eigen::Index>(weights[g].size());
+    std::vector<double> p;
+    double sum = 0;
+    for (Eigen::Index k = 0; k < m; ++k) {
+      const auto i = static_cast<std::size_t>(begin + k);
+      const Dense d = dense_without(model, begin, begin + m, model.input(i));
+      const double immediate = d.mean - (model.target(i) - model.reward(i));
+      const double variance = d.variance + sd * sd;
+      const double z = model.reward(i) - immediate;
+      p.push_back(weights[g][static_cast<std::size_t>(k)] * std::exp(-0.5 * z * z / variance) / std::sqrt(variance));
+      sum += p.back();
+    }
+    for (double v : p) expected.push_back(1 / std::max(v / sum, kMinResponsibility));
+    begin += m;
+  }
+  ASSERT_TRUE(model.reassign_credit(sd));
+  for (std::size_t i = 0; i < 10; ++i) EXPECT_EQ(model.noise_scale(i), 1.0) << "a point alone keeps its noise";
+  for (std::size_t j = 0; j < expected.size(); ++j) {
+    EXPECT_NEAR(model.noise_scale(10 + j), expected[j], 1e-7 * expected[j]) << "member " << j;
+  }
+  // The factor follows the new scales.
+  model.update_alpha();
+  const auto x = random_point(rng, 4);
+  EXPECT_NEAR(model.mean(x.data()), dense_without(model, 0, 0, x.data()).mean, 1e-9);
+  // A second E-step from the same targets and the new scales moves them again, but a group of one
+  // and points alone never change.
+  TransitionModel alone(kShape, 5, kH);
+  for (int i = 0; i < 5; ++i) {
+    const auto xi = random_point(rng, 4);
+    alone.add(xi, 0.2, random_point(rng, 2), 0.2, {1.0, 1.0, i == 4 ? 9u : 0u});
+  }
+  alone.update_alpha();
+  EXPECT_FALSE(alone.reassign_credit(sd));
+}
+
+TEST(TransitionModel, CreditFollowsThePointsWhenTheOldestLeave) {
+  TransitionModel model(kShape, 4, kH);
+  Rng rng(51);
+  for (std::uint64_t i = 1; i <= 6; ++i) {
+    model.add(random_point(rng, 4), 0.0, random_point(rng, 2), 0.0,
+              {static_cast<double>(i), 1.0 / static_cast<double>(i), i});
+  }
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(model.group(i), i + 3);
+    EXPECT_EQ(model.noise_scale(i), static_cast<double>(i + 3));
+    EXPECT_EQ(model.credit_weight(i), 1.0 / static_cast<double>(i + 3));
+  }
+  model.keep_newest(2);
+  EXPECT_EQ(model.group(0), 5u);
+  EXPECT_EQ(model.noise_scale(1), 6.0);
+}
+
 TEST(ActionSearch, GradientMatchesFiniteDifferences) {
   const TransitionModel model = filled_model(40, 40, 21);
   ActionSearch search(kShape, 40, 32);
@@ -233,6 +358,15 @@ TEST(HyperparameterSearch, LogPosteriorIsTheGaussianLogLikelihood) {
   const double with_both = log_posterior(kShape, axes, kH, model.inputs(), model.targets(), gram, scratch);
   const double gs = std::log(1.7) / 0.8;
   EXPECT_NEAR(with_both, direct - 0.5 * g * g - 0.5 * gs * gs, 1e-8);
+  // Per-point noise scales (credit groups) multiply each point's noise.
+  axes = test_axes();
+  Eigen::VectorXd scales(20);
+  for (int i = 0; i < 20; ++i) scales(i) = 1.0 + (i % 5) * 3.0;
+  const double scaled = log_posterior(kShape, axes, kH, model.inputs(), model.targets(), gram, scratch, scales);
+  a.diagonal() += kH.noise_variance * (scales.array() - 1.0).matrix();
+  const double scaled_direct = -0.5 * y.dot(a.llt().solve(y)) - 0.5 * std::log(a.determinant()) -
+                               10 * std::log(2 * std::numbers::pi);
+  EXPECT_NEAR(scaled, scaled_direct, 1e-8);
 }
 
 TEST(HyperparameterSearch, StartsAtTheLocalScaleNearestOne) {
