@@ -47,13 +47,34 @@ enum class CreditRule {
   // Without a model (ControlSystem, a LearnFunction alone) rho = w.
   responsible,     // only the transition of largest rho learns r (ties: nearest the centre)
   responsibility,  // each learns r * rho / max(rho)
+  // The reward as what it is, a rating of one unknown transition of the window (a mixture
+  // likelihood, fitted by EM inside the learner): KernelQLearner::learn_credited() with the window
+  // as one group, each member weighted by w. The members' responsibilities are re-estimated after
+  // every reward under the model fitted to everything else. Of a window with more than
+  // kKernelMaxCreditGroup transitions, those of largest w (ties: nearest the centre) form the group.
+  // Without a learner that takes groups (ControlSystem, a LearnFunction alone) it is `relative`.
+  mixture,
 };
+
+// The kernel learner's memory for live training under the rule mixture: at 10 Hz a reward adds
+// about 9 points, so 128 points (the default) hold only the last ~14 rewards. With 384 the live
+// line robot follows the line on 15 of 16 seeds against 5 with 128 (docs/live-training.md,
+// "Memory").
+inline constexpr std::size_t kLiveMixtureMemory = 384;
+
+// `config` for live training under credit rule `rule`: for the rule mixture, a memory of at least
+// kLiveMixtureMemory points; for the others, `config` as it is (with `scaled`, 384 points did no
+// better on the live bench than 128). Its other fields are left alone, so an ablated config stays
+// ablated (live_training_config(config) sets the local scale's grid, the default's already).
+KernelQLearnerConfig live_training_config(KernelQLearnerConfig config, CreditRule rule);
 
 // The rule when none is asked for, by measurement (docs/live-training.md, "The credit rule"):
 // scaled for the kernel learner (KernelQLearner), relative for any other learner.
 CreditRule default_credit_rule(const Learner& learner);
 
-// "full", "relative", "scaled", "most_likely", "responsible", "responsibility".
+// Every rule, in the order above.
+std::span<const CreditRule> all_credit_rules();
+// "full", "relative", "scaled", "most_likely", "responsible", "responsibility", "mixture".
 std::string_view credit_rule_name(CreditRule rule);
 // The rule named `name` (as credit_rule_name writes it). Throws std::invalid_argument otherwise.
 CreditRule parse_credit_rule(std::string_view name);
@@ -65,8 +86,8 @@ struct DelayedCreditConfig {
   // relative: the measured choice for Fido's ControlSystem; default_credit_rule() gives each
   // learner's (docs/live-training.md).
   CreditRule rule = CreditRule::relative;
-  // The rules responsible and responsibility: the standard deviation of the person's reward
-  // around what the model expects, added to the model's own; finite and > 0.
+  // The rules responsible, responsibility and mixture: the standard deviation of the person's
+  // reward around what the model expects, added to the model's own; finite and > 0.
   double reward_noise = 0.2;
   // Throws std::invalid_argument naming the first bad field and its value.
   void validate() const;
@@ -121,8 +142,12 @@ class DelayedCredit {
   std::size_t reward(double time, double reward, const LearnFunction& learn,
                      const ExpectFunction& expect);
   std::size_t reward(double time, double reward, ControlSystem& learner);  // learner.learn(...)
-  // learner.learn(...); its model is expected_reward(learner, ...).
+  // learner.learn(...); its model is expected_reward(learner, ...); rule mixture:
+  // learner.learn_credited(...).
   std::size_t reward(double time, double reward, KernelQLearner& learner);
+  // One of the two above, by the learner's type; another learner throws std::invalid_argument
+  // (it has no learn()) and changes nothing.
+  std::size_t reward(double time, double reward, Learner& learner);
 
   // The action times of the transitions the last reward() reached, oldest first (for the page's
   // timeline); with rule most_likely, the one that learned. Empty before the first reward.
@@ -143,6 +168,12 @@ class DelayedCredit {
   // Fills scratch_slots_ and scratch_weights_ with the transitions of positive weight for a
   // reward at `time`, oldest first.
   void weigh(double time);
+  // reward() with, for rule mixture, a learner that takes groups (nullptr: none).
+  std::size_t credit(double time, double reward, const LearnFunction& learn, const ExpectFunction& expect,
+                     KernelQLearner* grouped);
+  // Rule mixture: the group for learn_credited() from the weighed window (at most
+  // kKernelMaxCreditGroup), into scratch_group_; fills `times` and `weights` as reward() reports.
+  void group_window(double time, std::vector<double>& times, std::vector<double>& weights);
 
   DelayedCreditConfig config_;
   std::size_t state_dims_ = 0, action_dims_ = 0;  // 0 until the first record
@@ -156,6 +187,8 @@ class DelayedCredit {
   std::vector<std::size_t> scratch_slots_;
   std::vector<double> scratch_weights_, scratch_times_, scratch_credited_weights_;
   std::vector<double> scratch_log_scores_;
+  std::vector<std::size_t> scratch_order_;
+  std::vector<CreditedTransition> scratch_group_;
 };
 
 }  // namespace fido

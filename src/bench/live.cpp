@@ -25,27 +25,16 @@ namespace {
 // draws more or fewer numbers ("liveprsn").
 constexpr std::uint64_t kPersonSeedSalt = 0x6c69766570727372ULL;
 
-DelayedCredit::LearnFunction learn_function_of(Learner& learner) {
-  if (auto* fido = dynamic_cast<ControlSystem*>(&learner)) {
-    return [fido](std::span<const double> s, std::span<const double> a, double r,
-                  std::span<const double> n) { fido->learn(s, a, r, n); };
+// The learner for the live pace: the kernel learner in its configuration for the credit rule
+// (live_training_config: a larger memory for the rule mixture), any other as in lockstep.
+std::unique_ptr<Learner> make_live_learner(const LearnerSpec& spec, const sim::TaskSpec& task,
+                                           const LivePersonConfig& person, std::uint64_t seed) {
+  std::unique_ptr<Learner> learner = make_learner(spec, task, seed);
+  if (const auto* kernel = dynamic_cast<const KernelQLearner*>(learner.get())) {
+    const CreditRule rule = person.credit_rule.value_or(default_credit_rule(*kernel));
+    return std::make_unique<KernelQLearner>(live_training_config(kernel->config(), rule));
   }
-  if (auto* kernel = dynamic_cast<KernelQLearner*>(&learner)) {
-    return [kernel](std::span<const double> s, std::span<const double> a, double r,
-                    std::span<const double> n) { kernel->learn(s, a, r, n); };
-  }
-  throw std::invalid_argument(
-      "run_live: the live person needs a learner with learn() (fido or kernel)");
-}
-
-// The kernel learner's model of a transition's immediate reward, for the model-based credit
-// rules; ControlSystem has none (the rules then use the delay weights alone).
-DelayedCredit::ExpectFunction expect_function_of(Learner& learner) {
-  if (auto* kernel = dynamic_cast<KernelQLearner*>(&learner)) {
-    return [kernel](std::span<const double> s, std::span<const double> a,
-                    std::span<const double> n) { return expected_reward(*kernel, s, a, n); };
-  }
-  return {};
+  return learner;
 }
 
 bool has_learn(LearnerKind kind) { return kind == LearnerKind::fido || kind == LearnerKind::kernel; }
@@ -55,8 +44,9 @@ bool has_learn(LearnerKind kind) { return kind == LearnerKind::fido || kind == L
 std::optional<std::size_t> train_live(sim::Task& task, Learner& learner,
                                       const LivePersonConfig& person, std::size_t cap,
                                       std::uint64_t seed, LiveRunResult* out) {
-  const DelayedCredit::LearnFunction learn = learn_function_of(learner);
-  const DelayedCredit::ExpectFunction expect = expect_function_of(learner);
+  if (dynamic_cast<ControlSystem*>(&learner) == nullptr && dynamic_cast<KernelQLearner*>(&learner) == nullptr) {
+    throw std::invalid_argument("run_live: the live person needs a learner with learn() (fido or kernel)");
+  }
   Rng rng(seed ^ kPersonSeedSalt);
   const auto next_interval = [&] {
     return person.interval + rng.uniform(-person.interval_jitter, person.interval_jitter);
@@ -86,7 +76,7 @@ std::optional<std::size_t> train_live(sim::Task& task, Learner& learner,
       const double rated = std::floor((reward_time - delay) * person.rate);
       if (rated >= 0.0 && rated < static_cast<double>(step_rewards.size())) {
         const double r = step_rewards[static_cast<std::size_t>(rated)];
-        const std::size_t reached = credit.reward(reward_time, r, learn, expect);
+        const std::size_t reached = credit.reward(reward_time, r, learner);
         ++given;
         if (out != nullptr) {
           out->rewards_run = given;
@@ -219,7 +209,7 @@ LiveBenchResult run_live_bench(const BenchConfig& config, const LivePersonConfig
         if (!task || !lockstep_task) {
           throw std::runtime_error("run_live_bench: make_task returned no task for " + pair.task);
         }
-        std::unique_ptr<Learner> learner = make_learner(pair.spec, task->spec(), seed);
+        std::unique_ptr<Learner> learner = make_live_learner(pair.spec, task->spec(), person, seed);
         items[item].live = run_live(*task, *learner, person, config.cap, seed);
         std::unique_ptr<Learner> lockstep = make_learner(pair.spec, task->spec(), seed);
         items[item].lockstep = run_one(*lockstep_task, *lockstep, config.cap, seed).iterations;

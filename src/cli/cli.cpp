@@ -17,6 +17,7 @@
 #include <string_view>
 
 #include "fido/bench/live.h"
+#include "fido/delayed_credit.h"
 #include "fido/bench/report.h"
 #include "fido/version.h"
 #include "live_options.h"
@@ -166,6 +167,19 @@ std::string learner_kind_names() {
   std::vector<std::string> names;
   for (const auto& info : bench::learner_kinds()) names.emplace_back(info.name);
   return join(names, ", ");
+}
+
+// --credit-rule's choices (fido::all_credit_rules), and as a sentence: "full, ... or mixture".
+std::vector<std::string> credit_rule_names() {
+  std::vector<std::string> names;
+  for (CreditRule rule : all_credit_rules()) names.emplace_back(credit_rule_name(rule));
+  return names;
+}
+std::string credit_rule_list() {
+  std::vector<std::string> names = credit_rule_names();
+  const std::string last = names.back();
+  names.pop_back();
+  return join(names, ", ") + " or " + last;
 }
 
 // Refuses an output file whose folder does not exist before spending minutes on the runs.
@@ -344,11 +358,11 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
       ->type_name("MIN,MAX")
       ->capture_default_str();
   bench_app->add_option("--credit-rule", options.credit_rule,
-                        "--person live: how a transition's credit weight enters its learn(): full, "
-                        "relative, scaled, most_likely, responsible or responsibility "
-                        "(include/fido/delayed_credit.h). Default: relative for fido, scaled for kernel")
-      ->check(CLI::IsMember(
-          {"full", "relative", "scaled", "most_likely", "responsible", "responsibility"}))
+                        "--person live: how a transition's credit weight enters its learn(): " +
+                            credit_rule_list() +
+                            " (include/fido/delayed_credit.h). Default: relative for fido, scaled for kernel. mixture "
+                            "(kernel: which action a reward rates, by EM) gives a new kernel learner 384 points of memory")
+      ->check(CLI::IsMember(credit_rule_names()))
       ->type_name("RULE");
   bench_app->add_option("--explore", options.explore,
                         "--person live: how the learner explores: every (choose_action at every "
@@ -438,11 +452,11 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
                         "credit window's length), every for kernel")
       ->type_name("MODE[:HOLD]");
   serve_app->add_option("--credit-rule", serve.credit_rule,
-                        "--pace live: how a transition's credit weight enters its learn(): full, "
-                        "relative, scaled, most_likely, responsible or responsibility "
-                        "(include/fido/delayed_credit.h). Default: relative for fido, scaled for kernel")
-      ->check(CLI::IsMember(
-          {"full", "relative", "scaled", "most_likely", "responsible", "responsibility"}))
+                        "--pace live: how a transition's credit weight enters its learn(): " +
+                            credit_rule_list() +
+                            " (include/fido/delayed_credit.h). Default: relative for fido, scaled for kernel. mixture "
+                            "(kernel: which action a reward rates, by EM) gives a new kernel learner 384 points of memory")
+      ->check(CLI::IsMember(credit_rule_names()))
       ->type_name("RULE");
   serve_app->add_option("--seed", serve.seed, "Seed of a new model and of the simulator")
       ->capture_default_str();

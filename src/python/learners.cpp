@@ -1,6 +1,7 @@
 // fido.Learner, fido.ControlSystem, fido.DiscreteQLearner, fido.KernelQLearner, fido.action_grid,
 // and fido.load_learner / fido.learner_from_bytes (model files of any learner).
 #include <fido/control_system.h>
+#include <fido/delayed_credit.h>
 #include <fido/discrete_q_learner.h>
 #include <fido/errors.h>
 #include <fido/kernel_q_learner.h>
@@ -11,6 +12,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <deque>
 #include <vector>
 
 #include "python/bind_learner.h"
@@ -203,25 +205,59 @@ void bind_kernel_q_learner(py::module_& m) {
   auto cls = bind_learner<KernelQLearner>(m, "KernelQLearner", kKernelQLearnerDoc,
                                           kernel_q_learner_fields());
   bind_learn(cls);
+  cls.def(
+      "learn_credited",
+      [](Held<KernelQLearner>& self, py::iterable group, py::handle reward, double reward_noise) {
+        // Each member: (state, action, new_state, weight).
+        std::deque<Doubles> parts;  // Doubles neither copies nor moves
+        std::vector<double> weights;
+        for (py::handle member : group) {
+          if (!py::isinstance<py::sequence>(member) || py::len(member) != 4) {
+            throw py::value_error("learn_credited: each member is (state, action, new_state, weight)");
+          }
+          const auto t = py::reinterpret_borrow<py::sequence>(member);
+          parts.emplace_back(t[0], "state");
+          parts.emplace_back(t[1], "action");
+          parts.emplace_back(t[2], "new_state");
+          weights.push_back(to_double(t[3], "weight"));
+        }
+        std::vector<CreditedTransition> members;
+        for (std::size_t j = 0; j < weights.size(); ++j) {
+          members.push_back({parts[3 * j].span(), parts[3 * j + 1].span(), parts[3 * j + 2].span(), weights[j]});
+        }
+        const double r = to_double(reward, "reward");
+        run_without_gil(self, [&] { self.value.learn_credited(members, r, reward_noise); });
+      },
+      py::arg("group"), py::arg("reward"), py::arg("reward_noise") = 0.2,
+      "Learns a reward that rates one transition of `group` (a list of (state, action, new_state, "
+      "weight) tuples, weight > 0 its prior probability) without saying which: DelayedCredit's rule "
+      "'mixture' (C++ KernelQLearner::learn_credited). Raises ValueError, changing nothing, for a "
+      "bad member, an empty group or more than 64 members. Runs without the GIL.");
   bind_uncertainty(cls,
                    "The posterior standard deviation of Q at the last action chosen, as a share of "
                    "its prior standard deviation there: 1 knows nothing, 0 is certain. 1 before "
                    "the first choice.");
   m.def(
       "live_training_config",
-      [] {
-        // What live_training_config() changes in a config: the one grid it searches.
-        const KernelQLearnerConfig live = live_training_config(KernelQLearnerConfig{});
+      [](py::object rule) {
+        // What live_training_config() changes in a config: the one grid it searches, and for the
+        // credit rule mixture the memory.
+        const KernelQLearnerConfig base{};
+        KernelQLearnerConfig live = live_training_config(base);
+        if (!rule.is_none()) live = live_training_config(live, parse_credit_rule(rule.cast<std::string>()));
         py::list scales;
         for (double v : live.local_variance_scales) scales.append(v);
         py::dict kwargs;
         kwargs["local_variance_scales"] = scales;
+        if (live.memory_capacity != base.memory_capacity) kwargs["memory_capacity"] = live.memory_capacity;
         return kwargs;
       },
+      py::arg("rule") = py::none(),
       "The KernelQLearner keywords of C++ fido::live_training_config(), for live training with "
       "DelayedCredit (fido serve --pace live gives them to a new kernel learner): "
       "KernelQLearner(state_dims=..., action_min=..., action_max=..., **fido.live_training_config()). "
-      "The default KernelQLearner already searches the same grid.");
+      "The default KernelQLearner already searches the same grid. rule: the credit rule the learner "
+      "will train under; 'mixture' adds memory_capacity=384 (C++ kLiveMixtureMemory).");
   set_public_module(m.attr("live_training_config"), "fido");
 }
 

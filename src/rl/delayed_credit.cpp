@@ -28,6 +28,11 @@ void check_finite(std::span<const double> values, const char* what) {
 
 }  // namespace
 
+KernelQLearnerConfig live_training_config(KernelQLearnerConfig config, CreditRule rule) {
+  if (rule == CreditRule::mixture) config.memory_capacity = std::max(config.memory_capacity, kLiveMixtureMemory);
+  return config;
+}
+
 CreditRule default_credit_rule(const Learner& learner) {
   return dynamic_cast<const KernelQLearner*>(&learner) != nullptr ? CreditRule::scaled : CreditRule::relative;
 }
@@ -40,19 +45,26 @@ std::string_view credit_rule_name(CreditRule rule) {
     case CreditRule::most_likely: return "most_likely";
     case CreditRule::responsible: return "responsible";
     case CreditRule::responsibility: return "responsibility";
+    case CreditRule::mixture: return "mixture";
   }
   throw std::invalid_argument("credit_rule_name: unknown CreditRule value");
 }
 
+std::span<const CreditRule> all_credit_rules() {
+  static constexpr CreditRule kRules[] = {CreditRule::full,        CreditRule::relative,
+                                          CreditRule::scaled,      CreditRule::most_likely,
+                                          CreditRule::responsible, CreditRule::responsibility,
+                                          CreditRule::mixture};
+  return kRules;
+}
+
 CreditRule parse_credit_rule(std::string_view name) {
-  for (CreditRule rule : {CreditRule::full, CreditRule::relative, CreditRule::scaled,
-                          CreditRule::most_likely, CreditRule::responsible,
-                          CreditRule::responsibility}) {
+  std::string valid;
+  for (CreditRule rule : all_credit_rules()) {
     if (credit_rule_name(rule) == name) return rule;
+    valid += (valid.empty() ? "" : ", ") + std::string(credit_rule_name(rule));
   }
-  throw std::invalid_argument(
-      "unknown credit rule '" + std::string(name) +
-      "'; valid: full, relative, scaled, most_likely, responsible, responsibility");
+  throw std::invalid_argument("unknown credit rule '" + std::string(name) + "'; valid: " + valid);
 }
 
 void DelayedCreditConfig::validate() const {
@@ -190,8 +202,42 @@ std::size_t DelayedCredit::reward(double time, double reward, const LearnFunctio
 
 std::size_t DelayedCredit::reward(double time, double reward, const LearnFunction& learn,
                                   const ExpectFunction& expect) {
+  return credit(time, reward, learn, expect, nullptr);
+}
+
+void DelayedCredit::group_window(double time, std::vector<double>& times, std::vector<double>& weights) {
+  const std::size_t n = scratch_slots_.size();
+  std::vector<std::size_t>& order = scratch_order_;
+  order.resize(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  if (n > kKernelMaxCreditGroup) {
+    // Keep the transitions of largest weight, ties to those nearest the window's centre, then put
+    // them back in time order.
+    const double centre = time - 0.5 * (config_.window_min + config_.window_max);
+    const auto distance = [&](std::size_t i) { return std::abs(times_[scratch_slots_[i]] - centre); };
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      if (scratch_weights_[a] != scratch_weights_[b]) return scratch_weights_[a] > scratch_weights_[b];
+      return distance(a) < distance(b);
+    });
+    order.resize(kKernelMaxCreditGroup);
+    std::sort(order.begin(), order.end());
+  }
+  scratch_group_.clear();
+  for (std::size_t i : order) {
+    const double* at = storage_.data() + scratch_slots_[i] * stride();
+    scratch_group_.push_back({std::span<const double>(at, state_dims_),
+                              std::span<const double>(at + state_dims_, action_dims_),
+                              std::span<const double>(at + state_dims_ + action_dims_, state_dims_),
+                              scratch_weights_[i]});
+    times.push_back(times_[scratch_slots_[i]]);
+    weights.push_back(scratch_weights_[i]);
+  }
+}
+
+std::size_t DelayedCredit::credit(double time, double reward, const LearnFunction& learn,
+                                  const ExpectFunction& expect, KernelQLearner* grouped) {
   check_reward(time, reward);
-  if (!learn) throw std::invalid_argument("DelayedCredit::reward: learn is empty");
+  if (!learn && grouped == nullptr) throw std::invalid_argument("DelayedCredit::reward: learn is empty");
   weigh(time);
 
   const std::size_t n = scratch_slots_.size();
@@ -237,6 +283,9 @@ std::size_t DelayedCredit::reward(double time, double reward, const LearnFunctio
   weights.clear();
   if (n == 0) {
     // nothing in the window
+  } else if (config_.rule == CreditRule::mixture && grouped != nullptr) {
+    group_window(time, times, weights);
+    grouped->learn_credited(scratch_group_, reward, config_.reward_noise);
   } else if (config_.rule == CreditRule::most_likely || config_.rule == CreditRule::responsible) {
     const double centre = time - 0.5 * (config_.window_min + config_.window_max);
     const double largest = *std::max_element(score.begin(), score.end());
@@ -264,7 +313,8 @@ std::size_t DelayedCredit::reward(double time, double reward, const LearnFunctio
       const double w = score[i];
       double value = reward;
       if (config_.rule == CreditRule::scaled) value = reward * w;
-      if (config_.rule == CreditRule::relative || config_.rule == CreditRule::responsibility) {
+      if (config_.rule == CreditRule::relative || config_.rule == CreditRule::responsibility ||
+          config_.rule == CreditRule::mixture) {
         value = reward * (w / largest);
       }
       learn_slot(scratch_slots_[i], value);
@@ -287,12 +337,20 @@ std::size_t DelayedCredit::reward(double time, double reward, ControlSystem& lea
 }
 
 std::size_t DelayedCredit::reward(double time, double reward, KernelQLearner& learner) {
-  return this->reward(
+  return credit(
       time, reward,
       [&learner](std::span<const double> s, std::span<const double> a, double r,
                  std::span<const double> next) { learner.learn(s, a, r, next); },
       [&learner](std::span<const double> s, std::span<const double> a,
-                 std::span<const double> next) { return expected_reward(learner, s, a, next); });
+                 std::span<const double> next) { return expected_reward(learner, s, a, next); },
+      &learner);
+}
+
+std::size_t DelayedCredit::reward(double time, double reward, Learner& learner) {
+  if (auto* kernel = dynamic_cast<KernelQLearner*>(&learner)) return this->reward(time, reward, *kernel);
+  if (auto* fido = dynamic_cast<ControlSystem*>(&learner)) return this->reward(time, reward, *fido);
+  throw std::invalid_argument(
+      "DelayedCredit::reward: the learner has no learn(); use a ControlSystem or a KernelQLearner");
 }
 
 const std::vector<double>& DelayedCredit::last_credited_times() const { return credited_times_; }

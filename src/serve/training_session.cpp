@@ -97,7 +97,14 @@ struct TrainingSession::State {
     if (config.model && std::filesystem::exists(*config.model)) {
       return open_model(*config.model, spec);
     }
-    return make_learner(config.learner, spec, config.seed);
+    std::unique_ptr<Learner> fresh = make_learner(config.learner, spec, config.seed);
+    // A new kernel learner at the live pace takes the configuration for its credit rule (a larger
+    // memory for mixture); a model from a file keeps the memory it was saved with.
+    if (const auto* kernel = dynamic_cast<const KernelQLearner*>(fresh.get()); kernel && config.pace == Pace::live) {
+      const CreditRule rule = config.credit_rule.value_or(default_credit_rule(*kernel));
+      fresh = std::make_unique<KernelQLearner>(live_training_config(kernel->config(), rule));
+    }
+    return fresh;
   }
 
   // --- Learner thread -------------------------------------------------------------------------
@@ -199,18 +206,8 @@ struct TrainingSession::State {
   // Live pace: the reward goes to the steps in the credit window before now.
   void apply_live_reward(double r) {
     const double t = now_s();
-    DelayedCredit::ExpectFunction expect;  // the kernel learner's model, for the model rules
-    if (const auto* kernel = dynamic_cast<const KernelQLearner*>(learner.get())) {
-      expect = [kernel](std::span<const double> s, std::span<const double> a,
-                        std::span<const double> next) {
-        return expected_reward(*kernel, s, a, next);
-      };
-    }
-    const std::size_t reached = credit.reward(
-        t, r,
-        [this](std::span<const double> s, std::span<const double> a, double reward,
-               std::span<const double> next) { learn(*learner, s, a, reward, next); },
-        expect);
+    // By the learner's kind: learn(), its model for the model rules, learn_credited() for mixture.
+    const std::size_t reached = credit.reward(t, r, *learner);
     last_credited = reached;
     credited_actions.clear();
     credited_delays.clear();

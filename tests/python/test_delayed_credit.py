@@ -94,3 +94,43 @@ def test_bad_input_raises_value_error_and_changes_nothing():
         credit.reward(1.05, 1.0, 42)
     assert credit.reward(1.05, 1.0, learner) == 9
     assert credit.config["rule"] == "relative"
+
+
+def test_mixture_rule_gives_the_kernel_learner_the_window_as_one_group():
+    config = fido.live_training_config(rule="mixture")
+    assert config["memory_capacity"] == 384
+    assert "memory_capacity" not in fido.live_training_config(rule="scaled")
+    with pytest.raises(ValueError):
+        fido.live_training_config(rule="best")
+    through_credit = fido.KernelQLearner(state_dims=1, action_min=[0.0], action_max=[1.0], seed=3, **config)
+    direct = fido.KernelQLearner(state_dims=1, action_min=[0.0], action_max=[1.0], seed=3, **config)
+    credit = fido.DelayedCredit(rule="mixture")
+    record_ticks(credit, 21)
+    assert credit.reward(2.05, 0.5, through_credit) == 9
+    weights = credit.last_credited_weights()
+    group = [([k / 10], [k / 20], [(k + 1) / 10], w) for k, w in zip(range(10, 19), weights)]
+    direct.learn_credited(group, 0.5)
+    assert through_credit.to_bytes() == direct.to_bytes()
+    assert direct.stats().rewards == 9
+
+
+def test_learn_credited_rejects_bad_groups_and_changes_nothing():
+    learner = fido.KernelQLearner(state_dims=1, action_min=[0.0], action_max=[1.0], seed=3)
+    learner.learn([0.1], [0.5], 0.5, [0.2])
+    before = learner.to_bytes()
+    good = ([0.1], [0.5], [0.2], 0.5)
+    for group, reward, why in [
+        ([], 1.0, "empty"),
+        ([good] * 65, 1.0, "too many"),
+        ([good, ([0.1], [0.5], [0.2], 0.0)], 1.0, "a weight of 0"),
+        ([good, ([0.1], [0.5, 0.5], [0.2], 0.5)], 1.0, "an action of the wrong size"),
+        ([good, ([float("nan")], [0.5], [0.2], 0.5)], 1.0, "a NaN state"),
+        ([good, ([0.1], [0.5], [0.2])], 1.0, "three parts"),
+        ([good], float("nan"), "a NaN reward"),
+    ]:
+        with pytest.raises(ValueError):
+            learner.learn_credited(group, reward)
+        assert learner.to_bytes() == before, why
+    with pytest.raises(ValueError):
+        learner.learn_credited([good], 1.0, reward_noise=0.0)
+    assert learner.to_bytes() == before

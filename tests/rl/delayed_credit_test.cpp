@@ -1,7 +1,10 @@
 #include "fido/delayed_credit.h"
 
+#include "fido/discrete_q_learner.h"
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -306,11 +309,9 @@ TEST(DelayedCreditConfig, BadWindowsAndCapacitiesThrowNamingTheField) {
 }
 
 TEST(DelayedCredit, RuleNamesRoundTrip) {
-  for (CreditRule rule : {CreditRule::full, CreditRule::relative, CreditRule::scaled,
-                          CreditRule::most_likely, CreditRule::responsible,
-                          CreditRule::responsibility}) {
-    EXPECT_EQ(parse_credit_rule(credit_rule_name(rule)), rule);
-  }
+  EXPECT_EQ(all_credit_rules().size(), 7u);
+  for (CreditRule rule : all_credit_rules()) EXPECT_EQ(parse_credit_rule(credit_rule_name(rule)), rule);
+  EXPECT_EQ(credit_rule_name(CreditRule::mixture), "mixture");
   EXPECT_THROW(parse_credit_rule("best"), std::invalid_argument);
 }
 
@@ -421,6 +422,105 @@ TEST(DelayedCredit, CreditsBothContinuousLearners) {
   // Each learner's measured rule (docs/live-training.md).
   EXPECT_EQ(default_credit_rule(kernel), CreditRule::scaled);
   EXPECT_EQ(default_credit_rule(fido), CreditRule::relative);
+}
+
+KernelQLearnerConfig one_by_one() {
+  KernelQLearnerConfig c;
+  c.state_dims = 1;
+  c.action_min = {0.0};
+  c.action_max = {1.0};
+  return c;
+}
+
+TEST(DelayedCredit, MixtureRuleGivesTheKernelLearnerTheWindowAsOneGroup) {
+  // The same as learn_credited() with the window's transitions and their delay weights.
+  DelayedCreditConfig config;
+  config.rule = CreditRule::mixture;
+  config.reward_noise = 0.3;
+  DelayedCredit credit(config);
+  record_ticks(credit, 20);
+  KernelQLearner through_credit(one_by_one()), direct(one_by_one());
+  ASSERT_EQ(credit.reward(2.05, 0.8, through_credit), 9u);
+  const std::vector<double>& weights = credit.last_credited_weights();
+  ASSERT_EQ(weights.size(), 9u);
+  std::vector<std::vector<double>> s, a, n;
+  for (int k = 10; k <= 18; ++k) {  // the window [1.05, 1.85]: actions 1.0 .. 1.8
+    s.push_back({static_cast<double>(k)});
+    a.push_back({k / 10.0});
+    n.push_back({k + 1.0});
+  }
+  std::vector<CreditedTransition> group;
+  for (std::size_t j = 0; j < 9; ++j) group.push_back({s[j], a[j], n[j], weights[j]});
+  direct.learn_credited(group, 0.8, 0.3);
+  EXPECT_EQ(through_credit.to_bytes(), direct.to_bytes());
+  EXPECT_DOUBLE_EQ(credit.last_credited_times().front(), 1.0);
+  // Through the Learner overload, the same.
+  KernelQLearner as_learner(one_by_one());
+  DelayedCredit again(config);
+  record_ticks(again, 20);
+  Learner& base = as_learner;
+  ASSERT_EQ(again.reward(2.05, 0.8, base), 9u);
+  EXPECT_EQ(as_learner.to_bytes(), direct.to_bytes());
+}
+
+TEST(DelayedCredit, LiveTrainingConfigGivesMixtureItsMemory) {
+  KernelQLearnerConfig c = one_by_one();
+  c.local_variance_scales = {1.0};  // an ablation stays
+  EXPECT_EQ(live_training_config(c, CreditRule::mixture).memory_capacity, kLiveMixtureMemory);
+  EXPECT_EQ(live_training_config(c, CreditRule::mixture).local_variance_scales, std::vector<double>{1.0});
+  EXPECT_EQ(live_training_config(c, CreditRule::scaled).memory_capacity, c.memory_capacity);
+  c.memory_capacity = 512;
+  EXPECT_EQ(live_training_config(c, CreditRule::mixture).memory_capacity, 512u) << "never smaller";
+}
+
+TEST(DelayedCredit, MixtureRuleWithoutAGroupedLearnerIsRelative) {
+  DelayedCreditConfig config;
+  config.rule = CreditRule::mixture;
+  DelayedCredit mixture(config);
+  config.rule = CreditRule::relative;
+  DelayedCredit relative(config);
+  record_ticks(mixture, 20);
+  record_ticks(relative, 20);
+  Recorder a, b;
+  mixture.reward(2.03, 0.5, a.function());
+  relative.reward(2.03, 0.5, b.function());
+  ASSERT_EQ(a.calls.size(), b.calls.size());
+  for (std::size_t i = 0; i < a.calls.size(); ++i) EXPECT_EQ(a.calls[i].reward, b.calls[i].reward);
+}
+
+TEST(DelayedCredit, MixtureRuleKeepsTheLargestWeightsOfAWindowTooLargeForAGroup) {
+  // At 100 Hz the window holds 80 transitions of equal weight: the group is the 64 nearest the
+  // window's centre, in time order.
+  DelayedCreditConfig config;
+  config.rule = CreditRule::mixture;
+  DelayedCredit credit(config);
+  for (int k = 0; k < 200; ++k) {
+    const double s = k, a = 0.5, n = k + 1;
+    credit.record(0.01 * k, std::span(&s, 1), std::span(&a, 1), std::span(&n, 1));
+  }
+  KernelQLearner learner(one_by_one());
+  const double t = 1.995;  // the window is [0.995, 1.795): actions 100..179, the edges' shares less
+  ASSERT_EQ(credit.reward(t, 1.0, learner), kKernelMaxCreditGroup);
+  EXPECT_EQ(learner.stats().rewards, kKernelMaxCreditGroup);
+  const std::vector<double>& times = credit.last_credited_times();
+  EXPECT_TRUE(std::is_sorted(times.begin(), times.end()));
+  const double centre = t - 0.6;
+  for (double at : times) EXPECT_LT(std::abs(at + 0.005 - centre), 0.34) << at;
+}
+
+TEST(DelayedCredit, LearnerOverloadRefusesALearnerWithoutLearn) {
+  DiscreteQLearnerConfig c;
+  c.state_dims = 1;
+  c.actions = {{0.0}, {1.0}};
+  DiscreteQLearner discrete(c);
+  DelayedCredit credit;
+  record_ticks(credit, 20);
+  Learner& base = discrete;
+  EXPECT_THROW(credit.reward(2.05, 1.0, base), std::invalid_argument);
+  EXPECT_EQ(credit.size(), 20u);
+  // Nothing was taken as the last reward: an earlier one is still accepted.
+  Recorder r;
+  EXPECT_EQ(credit.reward(2.05, 1.0, r.function()), 9u);
 }
 
 }  // namespace

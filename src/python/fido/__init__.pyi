@@ -1,7 +1,7 @@
 # Type stubs of the fido package (the C++ extension fido._fido, re-exported). The keyword defaults
 # are the C++ config structs' defaults; tests/python/test_stubs.py checks that they still agree.
 import os
-from typing import Any, Callable, Literal, Sequence, TypedDict, Union
+from typing import Any, Callable, Literal, Optional, Sequence, TypedDict, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -179,6 +179,9 @@ class KernelQLearner(Learner):
         change_threshold: float = 3.0,
     ) -> None: ...
     def learn(self, state: Vector, action: Vector, reward: float, new_state: Vector) -> None: ...
+    def learn_credited(
+        self, group: Sequence[tuple[Vector, Vector, Vector, float]], reward: float, reward_noise: float = 0.2
+    ) -> None: ...
     @property
     def uncertainty(self) -> float: ...
     @property
@@ -194,7 +197,7 @@ class KernelQLearner(Learner):
 
 AnyLearner = Union[ControlSystem, DiscreteQLearner, KernelQLearner]
 
-CreditRule = Literal["full", "relative", "scaled", "most_likely", "responsible", "responsibility"]
+CreditRule = Literal["full", "relative", "scaled", "most_likely", "responsible", "responsibility", "mixture"]
 
 class DelayedCredit:
     """Credit for late rewards: a reward at time t reaches the transitions in force during
@@ -223,6 +226,6 @@ class DelayedCredit:
 
 def action_grid(action_min: Vector, action_max: Vector, levels: int) -> npt.NDArray[np.float64]: ...
 def default_credit_rule(learner: Learner) -> str: ...
-def live_training_config() -> dict[str, Any]: ...
+def live_training_config(rule: Optional[CreditRule] = None) -> dict[str, Any]: ...
 def load_learner(path: PathLike) -> AnyLearner: ...
 def learner_from_bytes(data: Union[bytes, bytearray, memoryview]) -> AnyLearner: ...
