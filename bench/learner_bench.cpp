@@ -211,40 +211,55 @@ void bench_choose_prepared(benchmark::State& st, MakeLearner make) {
   report_state(st, learner, rewards_before);
 }
 
+// Times one call per iteration (manual time), and reports the percentiles of the calls and their
+// mean thread CPU time.
+class CallTimer {
+ public:
+  CallTimer() { per_call_us_.reserve(1 << 16); }
+  template <typename Call>
+  void time(benchmark::State& st, Call call) {
+    using Clock = std::chrono::steady_clock;
+    const double cpu_start = thread_cpu_seconds();
+    const auto start = Clock::now();
+    call();
+    const auto stop = Clock::now();
+    cpu_seconds_ += thread_cpu_seconds() - cpu_start;
+    const double seconds = std::chrono::duration<double>(stop - start).count();
+    st.SetIterationTime(seconds);
+    per_call_us_.push_back(seconds * 1e6);
+  }
+  void report(benchmark::State& st) {
+    if (per_call_us_.empty()) return;
+    std::sort(per_call_us_.begin(), per_call_us_.end());
+    const auto at = [&](double q) {
+      return per_call_us_[static_cast<std::size_t>(q * static_cast<double>(per_call_us_.size() - 1))];
+    };
+    st.counters["p50_us"] = at(0.5);
+    st.counters["p99_us"] = at(0.99);
+    st.counters["max_us"] = per_call_us_.back();
+    st.counters["cpu_us"] = cpu_seconds_ * 1e6 / static_cast<double>(per_call_us_.size());
+  }
+
+ private:
+  std::vector<double> per_call_us_;
+  double cpu_seconds_ = 0.0;
+};
+
 template <typename MakeLearner>
 void bench_reward(benchmark::State& st, MakeLearner make) {
-  using Clock = std::chrono::steady_clock;
   auto learner = make(shape_of(st));
   StatePool pool(shape_of(st).state_dims, 42);
   std::span<const double> state = warm_up(learner, pool);
   const std::uint64_t rewards_before = learner.stats().rewards;
-  std::vector<double> per_call_us;
-  per_call_us.reserve(1 << 16);
-  double cpu_seconds = 0.0;
+  CallTimer timer;
   for (auto _ : st) {
     const std::vector<double> action = learner.choose_action(state);  // untimed: the pending action
     const std::span<const double> next = pool.next();
     const double r = task_reward(state, action);
-    const double cpu_start = thread_cpu_seconds();
-    const auto start = Clock::now();
-    learner.reward(r, next);
-    const auto stop = Clock::now();
-    cpu_seconds += thread_cpu_seconds() - cpu_start;
-    const double seconds = std::chrono::duration<double>(stop - start).count();
-    st.SetIterationTime(seconds);
-    per_call_us.push_back(seconds * 1e6);
+    timer.time(st, [&] { learner.reward(r, next); });
     state = next;
   }
-  if (!per_call_us.empty()) {
-    std::sort(per_call_us.begin(), per_call_us.end());
-    const auto at = [&](double q) {
-      return per_call_us[static_cast<std::size_t>(q * static_cast<double>(per_call_us.size() - 1))];
-    };
-    st.counters["p50_us"] = at(0.5);
-    st.counters["p99_us"] = at(0.99);
-    st.counters["max_us"] = per_call_us.back();
-    st.counters["cpu_us"] = cpu_seconds * 1e6 / static_cast<double>(per_call_us.size());
-  }
+  timer.report(st);
   report_state(st, learner, rewards_before);
 }
 
@@ -294,6 +309,50 @@ void BM_Kernel_RewardFullMemory(benchmark::State& st) {
     if (!searched_scale) config.local_variance_scales = {1.0};
     return fido::KernelQLearner(config);
   });
+}
+// One live reward under the credit rule mixture (docs/live-training.md): learn_credited() of a
+// window of `members` transitions (9 at 10 Hz), at full memory of groups like it, change detector
+// off as above. Each call adds `members` points, runs the E-step over every group in memory and
+// factors again when a responsibility moves.
+void BM_Kernel_LearnCreditedFullMemory(benchmark::State& st) {
+  const Shape shape = shape_of(st);
+  const auto memory = static_cast<std::size_t>(st.range(2));
+  const auto members = static_cast<std::size_t>(st.range(3));
+  fido::KernelQLearnerConfig config = make_kernel_sized(shape, memory).config();
+  config.change_window = 0;
+  fido::KernelQLearner learner(config);
+  StatePool pool(shape.state_dims, 42);
+  fido::Rng actions(43);
+  std::vector<std::vector<double>> states(members), taken(members), nexts(members);
+  std::vector<fido::CreditedTransition> group(members);
+  const auto next_group = [&]() -> double {
+    double r = 0;
+    for (std::size_t j = 0; j < members; ++j) {
+      const std::span<const double> s = pool.next();
+      states[j].assign(s.begin(), s.end());
+      taken[j].resize(config.action_dims());
+      for (std::size_t d = 0; d < taken[j].size(); ++d) {
+        taken[j][d] = actions.uniform(config.action_min[d], config.action_max[d]);
+      }
+      const std::span<const double> n = pool.next();
+      nexts[j].assign(n.begin(), n.end());
+      const double w = j == 0 || j + 1 == members ? 0.5 : 1.0;
+      group[j] = {states[j], taken[j], nexts[j], w};
+      if (j == members / 2) r = task_reward(states[j], taken[j]);  // the rated one
+    }
+    return r;
+  };
+  for (std::size_t filled = 0; filled < memory + 2 * members; filled += members) {
+    learner.learn_credited(group, next_group());
+  }
+  const std::uint64_t rewards_before = learner.stats().rewards;
+  CallTimer timer;
+  for (auto _ : st) {
+    const double r = next_group();  // untimed
+    timer.time(st, [&] { learner.learn_credited(group, r); });
+  }
+  timer.report(st);
+  report_state(st, learner, rewards_before);
 }
 void BM_Kernel_Step(benchmark::State& st) {
   bench_kernel(st, [](benchmark::State& s, auto make) { bench_step(s, make); });
@@ -349,6 +408,14 @@ BENCHMARK(BM_Kernel_RewardFullMemory)
     ->Args({4, 3, 128, 1, 0})
     ->Args({4, 2, 256, 1, 1})  // memories the live pace may want (docs/live-training.md, "Memory")
     ->Args({4, 2, 384, 1, 1})
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Kernel_LearnCreditedFullMemory)
+    ->ArgNames({"state_dims", "action_dims", "memory", "members"})
+    ->Args({1, 1, 128, 9})
+    ->Args({4, 2, 128, 9})
+    ->Args({4, 2, 256, 9})
+    ->Args({4, 2, 384, 9})
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond);
 
