@@ -3,27 +3,28 @@
 examples/robots/line_robot.py without stopping, and a simulated person rewards it over the HTTP
 API the way people do: late and now and then.
 
-    python3 tests/robots/train_live_line_robot.py build/src/cli/fido [--seeds 1,2,3,4] [--seconds 25]
+    python3 tests/robots/train_live_line_robot.py build/src/cli/fido [--seeds 1,2,3,4] [--seconds 100]
+        [--credit-rule mixture]
 
 The person watches /api/status (every 20 ms, as the page's events would show it) and keeps what it
 saw. Every 1 s +- 0.3 s (uniform) it rates what it saw d seconds before, d uniform in [0.3, 0.9]
 (TAMER's human delays), with the lockstep test's person_reward (train_line_robot.py), and posts
-that reward. Fido credits it over --credit-window (the default 0.2-1.0 s). The seeds train at
-once, a server each, for --seconds of wall time.
+that reward. Fido credits it over --credit-window (the default 0.2-1.0 s) by the credit rule
+mixture (the kernel learner's learn_credited, with its live memory of 384 points). The seeds train
+at once, a server each, for --seconds of wall time (about 100 rewards each).
 
 Then each trained model, and a new one for the baseline, runs greedily (`--mode run`, lockstep at
-200 Hz, so that it is quick) for --run-steps actions; the score is the mean reward the person would
-have given. It passes when the trained policy's score beats the untrained one's by at least
-MEAN_GAIN on average over the seeds, and every trained server kept moving (at least 80 % of the actions
---rate asks for) and saved its model at exit. Exit 0 on success, 1 on a failed check.
+200 Hz, so that it is quick) for --run-steps actions. It passes when the trained policies are on
+the line in at least MEAN_SHARE of their greedy steps on average over the seeds (untrained: about
+0.2), their mean person reward beats the untrained one's by at least MEAN_GAIN on average, every
+trained server kept moving (at least 80 % of the actions --rate asks for) and saved its model at
+exit. Exit 0 on success, 1 on a failed check.
 
-It does not assert that the robot follows the line, because it does not: measured at commit
-c97cd2f (kernel learner, seeds 1-4, 25 s, ~23 rewards each), the greedy mean person reward went
-from -0.49/-0.45/-0.46/-0.43 untrained to -0.38/0.35/0.23/-0.11 trained, but the share of steps on
-the line from 0.18/0.28/0.25/0.26 to 0.00/0.07/0.22/0.02: live credit teaches driving forward, not
-steering. The offline replay (sim_live_line_robot.py, 16 seeds) agrees, with every exploration
-mode tried (docs/live-training.md, "Coherent exploration"). Both shares are printed, with their
-means, so that a change that makes it follow the line shows here.
+Measured (the kernel learner, 100 s, this machine): with mixture, the share on the line went from
+0.18/0.28/0.24/0.25 untrained to 0.89/0.80/0.87/0.90 trained on seeds 1-4, and to
+0.84/0.63/0.89/0.21 on seeds 5-8 (7 of 8 seeds follow the line: on it in 60 % of the steps or
+more). With the kernel learner's default rule, scaled (--credit-rule ""), seeds 1-4 went to
+0.17/0.02/0.06/0.00: it learns to drive forward, not to steer (docs/live-training.md).
 """
 import argparse, os, random, subprocess, sys, tempfile, threading, time
 
@@ -32,27 +33,30 @@ sys.path.insert(0, HERE)
 from train_line_robot import ROBOT, TOKEN, person_reward  # noqa: E402
 import train_line_robot as lockstep  # noqa: E402
 
-# The bar, from measurement (commit a6224c5, kernel learner, 25 s): the gain (trained score -
-# untrained score) of one seed is 0.45 on average with a spread of about 0.34 (the offline replay,
-# sim_live_line_robot.py, seeds 1-32: 23 of 32 gain >= 0.2); the mean gain of 4 seeds was 0.19-0.72
-# over its 8 groups of 4, and 0.48 and 0.38 in two runs of this test. The earlier bar, a gain >= 0.2
-# on 3 of 4 seeds, fails about one run in three at that rate (2 of 4 in one of those runs). The mean
-# of 4 seeds falls below 0.1 about one run in 50; an untrained policy's gain is 0.
+# The gain (trained score - untrained score) of one seed was 0.58-1.38 with mixture at 100 s (the
+# 8 seeds above); at 25 s with the rule scaled it was 0.45 on average with a spread of about 0.34
+# (commit a6224c5), which set this bar. An untrained policy's gain is 0.
 MEAN_GAIN = 0.1
 MARGIN = 0.2     # reported: the seeds whose gain is at least this
+# The bar on the mean share on the line of 4 trained seeds: the 8 seeds above average 0.75 (seeds
+# 1-4: 0.87, 5-8: 0.64); the offline replay (sim_live_line_robot.py) puts 22 of 32 held-out seeds
+# on the line in 60 % of the steps or more, with a mean share of 0.67. Untrained: about 0.2.
+MEAN_SHARE = 0.5
+FOLLOWING = 0.6  # reported: a seed whose greedy policy is on the line in this share of steps follows it
 RATE = 10.0      # Hz: the robot's step (line_robot.py simulates 0.1 s per step)
 
 
 class LiveServer(lockstep.Server):
     """fido serve --pace live at RATE Hz, otherwise as the lockstep test's server."""
 
-    def __init__(self, fido, seed, model):
+    def __init__(self, fido, seed, model, credit_rule):
         self.log = tempfile.TemporaryFile()
         robot = f"exec:python3 {ROBOT} --seed {seed} --trial-steps 40"
+        rule = ["--credit-rule", credit_rule] if credit_rule else []
         self.proc = subprocess.Popen(
             [fido, "serve", "--robot", robot, "--port", "0", "--no-qr", "--token", TOKEN,
              "--pace", "live", "--rate", str(RATE), "--seed", str(seed), "--model", model,
-             "--autosave", "0", "--mode", "paused"],
+             "--autosave", "0", "--mode", "paused"] + rule,
             stdout=subprocess.PIPE, stderr=self.log, text=True)
         line = ""
         deadline = time.monotonic() + 20
@@ -102,9 +106,13 @@ def main():
     p = argparse.ArgumentParser()
     p.add_argument("fido")
     p.add_argument("--seeds", default="1,2,3,4")
-    p.add_argument("--seconds", type=float, default=25.0, help="wall time of live training")
+    p.add_argument("--seconds", type=float, default=100.0, help="wall time of live training")
+    p.add_argument("--credit-rule", default="mixture",
+                   help="fido serve --credit-rule; empty: the learner's default")
     p.add_argument("--min-gain", type=float, default=MEAN_GAIN,
                    help="the mean gain over the seeds the trained policy must reach")
+    p.add_argument("--min-share", type=float, default=MEAN_SHARE,
+                   help="the mean share of greedy steps on the line the trained policies must reach")
     p.add_argument("--run-steps", type=int, default=300)
     a = p.parse_args()
     seeds = [int(x) for x in a.seeds.split(",")]
@@ -112,7 +120,7 @@ def main():
     on_shares = []  # (untrained, trained) share of greedy steps on the line, per seed
     gains = []  # trained score - untrained score, per seed
     with tempfile.TemporaryDirectory() as tmp:
-        servers = {s: LiveServer(a.fido, s, os.path.join(tmp, f"live{s}.fido")) for s in seeds}
+        servers = {s: LiveServer(a.fido, s, os.path.join(tmp, f"live{s}.fido"), a.credit_rule) for s in seeds}
         results = {s: {} for s in seeds}
         errors = []
 
@@ -160,13 +168,18 @@ def main():
                   f"{r['actions']} actions in {r['seconds']:.1f} s ({'moving' if moving else 'NOT MOVING: FAILED'}); "
                   f"greedy mean person reward {before:.2f} untrained -> {after:.2f} trained; on the "
                   f"line {on_before:.2f} -> {on_after:.2f}", flush=True)
+    mean_share = sum(t for _, t in on_shares) / len(on_shares) if on_shares else float("nan")
     if on_shares:
-        print("mean share on the line: untrained %.2f, trained %.2f" % (
-            sum(b for b, _ in on_shares) / len(on_shares), sum(t for _, t in on_shares) / len(on_shares)))
+        following = sum(t >= FOLLOWING for _, t in on_shares)
+        print("mean share on the line: untrained %.2f, trained %.2f (at least %.2f must); %d of %d "
+              "seeds follow it (on it in %.0f %% of the steps or more)" % (
+                  sum(b for b, _ in on_shares) / len(on_shares), mean_share, a.min_share, following,
+                  len(on_shares), 100 * FOLLOWING))
     mean_gain = sum(gains) / len(gains) if gains else float("nan")
     print(f"{better} of {len(seeds)} seeds beat the untrained policy by {MARGIN}; mean gain "
           f"{mean_gain:.2f} (at least {a.min_gain} must)")
-    return 1 if failed or len(gains) < len(seeds) or not mean_gain >= a.min_gain else 0
+    ok = not failed and len(gains) == len(seeds) and mean_gain >= a.min_gain and mean_share >= a.min_share
+    return 0 if ok else 1
 
 
 if __name__ == "__main__":

@@ -73,12 +73,13 @@ endif()
   # browser test run at 768ab5d timed out on the bars while this test ran beside it.)
   set_tests_properties(robots_train_line_robot_test PROPERTIES LABELS learning TIMEOUT 300
                        RESOURCE_LOCK robot_servers)
-  # The same robot at the live pace (--pace live, 10 Hz): rewards posted late, now and then, as a
-  # person gives them (issue 20). About 45 s: four seeds train at once for 25 s each.
+  # The same robot at the live pace (--pace live, 10 Hz, credit rule mixture): rewards posted late,
+  # now and then, as a person gives them, teach it to follow the line (issue 20). About 115 s: four
+  # seeds train at once for 100 s each.
   add_test(NAME robots_train_live_line_robot_test
            COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/robots/train_live_line_robot.py
                    $<TARGET_FILE:fido_cli>)
-  set_tests_properties(robots_train_live_line_robot_test PROPERTIES LABELS learning TIMEOUT 180
+  set_tests_properties(robots_train_live_line_robot_test PROPERTIES LABELS learning TIMEOUT 300
                        RESOURCE_LOCK robot_servers)
 
 # The load test measures latency, so it runs alone (RUN_SERIAL) and not under the sanitizers.
