@@ -154,8 +154,9 @@ class KernelQLearner final : public Learner {
   // model fitted to everything outside it (expectation-maximisation), so a reward's credit moves to
   // the member the rest of the data explain. reward_noise (finite, > 0) is the sd of the person's
   // reward around what the model expects. Members learn oldest first, each as learn() would, except
-  // that the change detector does not see them. Costs about n^3 / 6 multiply-adds more than learn()
-  // for n points in memory, and a factorisation when a responsibility moves. Throws
+  // that the change detector does not see them. Costs one learn() per member, plus about n^3 / 6
+  // multiply-adds for n points in memory and a factorisation when a responsibility moves (9
+  // members at 384 points: 35 ms here, docs/live-training.md). Throws
   // std::invalid_argument, changing nothing, for an empty group, more than kKernelMaxCreditGroup
   // members, a member that learn() would refuse, a weight that is not finite and > 0, or a bad
   // reward or reward_noise.
