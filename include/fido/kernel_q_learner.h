@@ -101,6 +101,12 @@ struct KernelQLearnerConfig {
   double local_variance_prior_width = 1.0;
   double pure_action_weight = 0.1;  // rho in [0, 1]: the weight of Q's state-independent slope
 
+  // While the memory holds at most this many points, a sweep of the search leaves the action
+  // length-scale where it is as long as a constant explains the targets as well as the model:
+  // flat data say nothing about how fast the response varies over the action (docs/algorithm.md,
+  // "Choices"). 0 switches the hold off; at most 1024.
+  std::size_t action_length_hold_points = 32;
+
   std::size_t search_points = 32;  // action-grid points per search (>= 2^action_dims)
   double exploration = 1.5;        // the sigma weight (beta) of the optimistic action, >= 0
 

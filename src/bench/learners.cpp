@@ -15,7 +15,7 @@ constexpr std::array kFidoAblations = {Ablation::replay, Ablation::temperature,
 
 constexpr std::array kKernelAblations = {Ablation::local,   Ablation::global,   Ablation::search,
                                          Ablation::refresh, Ablation::optimism, Ablation::forgetting,
-                                         Ablation::shared,  Ablation::scale};
+                                         Ablation::shared,  Ablation::scale,    Ablation::hold};
 
 // The table of kinds: one entry per LearnerKind, in the order of `--learner all`.
 constexpr std::array kLearnerKinds = {
@@ -117,6 +117,7 @@ std::string_view ablation_name(Ablation ablation) {
     case Ablation::forgetting: return "forgetting";
     case Ablation::shared: return "shared";
     case Ablation::scale: return "scale";
+    case Ablation::hold: return "hold";
   }
   return "?";
 }
@@ -137,6 +138,7 @@ std::string_view ablation_description(Ablation ablation) {
     case Ablation::forgetting: return "no change detector";
     case Ablation::shared: return "no shared action term (w = 0)";
     case Ablation::scale: return "local scale fixed at 1 (lambda not searched)";
+    case Ablation::hold: return "action length-scale never held on flat targets";
   }
   return "?";
 }
@@ -214,6 +216,7 @@ KernelQLearnerConfig kernel_config(const sim::TaskSpec& task, Ablation ablation,
     case Ablation::forgetting: c.change_window = 0; break;
     case Ablation::shared: c.shared_action_weights = {0.0}; break;
     case Ablation::scale: c.local_variance_scales = {1.0}; break;
+    case Ablation::hold: c.action_length_hold_points = 0; break;
     default: break;  // none, or another kind's
   }
   return c;

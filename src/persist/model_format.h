@@ -31,7 +31,9 @@ namespace fido::persist {
 // learner's searched local scale (local_variance_scales, local_variance_prior_width, its index).
 // Version 5: the kernel learner's credit groups (KernelQLearner::learn_credited): each point's
 // noise scale, credit weight and group, the next group, and the search snapshot's noise scales.
-inline constexpr std::uint32_t kFormatVersion = 5;
+// Version 6: the kernel learner's action_length_hold_points (older files load with 32, the
+// constant they were trained with).
+inline constexpr std::uint32_t kFormatVersion = 6;
 inline constexpr std::size_t kFrameHeaderBytes = 24;  // magic, version, kind, payload size
 inline constexpr std::size_t kFrameTrailerBytes = 4;  // CRC-32
 

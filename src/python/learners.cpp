@@ -111,6 +111,7 @@ ConfigFields<KernelQLearnerConfig> kernel_q_learner_fields() {
       FIDO_FIELD(local_variance_scales),
       FIDO_FIELD(local_variance_prior_width),
       FIDO_FIELD(pure_action_weight),
+      FIDO_FIELD(action_length_hold_points),
       FIDO_FIELD(search_points),
       FIDO_FIELD(exploration),
       FIDO_FIELD(change_window),

@@ -84,6 +84,7 @@ TEST(KernelQLearner, RejectsBadConfigsNamingTheField) {
   expect_rejected([](auto& c) { c.exploration = -1; }, "exploration");
   expect_rejected([](auto& c) { c.change_window = 128; }, "change_window");
   expect_rejected([](auto& c) { c.change_threshold = 0; }, "change_threshold");
+  expect_rejected([](auto& c) { c.action_length_hold_points = 1025; }, "action_length_hold_points");
 }
 
 TEST(KernelQLearner, BadCallsThrowAndChangeNothing) {
@@ -339,6 +340,36 @@ TEST(KernelQLearner, PredictGivesTheModelsQAndChangesNothing) {
   EXPECT_THROW(l.predict({std::nan("")}, {0.9}), std::invalid_argument);
   EXPECT_THROW(l.predict({0.3}, {INFINITY}), std::invalid_argument);
   EXPECT_EQ(l.to_bytes(), before);
+}
+
+// Stay-still's first rewards: every corner of the box punished. Flat data say nothing about how
+// fast Q varies over the action; held, the action length-scale stays short, so the untried centre
+// keeps more of its prior value than when the search is free to take the longest (which a flat
+// response fits best) and spread the corners' -1s over the middle.
+TEST(KernelQLearner, HoldingTheActionLengthScaleKeepsFlatPunishmentsFromSpreading) {
+  int centre_higher = 0;
+  constexpr int kSeeds = 12;
+  for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+    KernelQLearnerConfig held;
+    held.state_dims = 2;
+    held.action_min = {-1.0, -1.0};
+    held.action_max = {1.0, 1.0};
+    held.seed = seed;
+    KernelQLearnerConfig free = held;
+    free.action_length_hold_points = 0;
+    KernelQLearner a(held), b(free);
+    fido::Rng rng(seed);
+    for (int i = 0; i < 24; ++i) {
+      const std::vector<double> s = {rng.uniform(-1, 1), rng.uniform(-1, 1)};
+      const std::vector<double> u = {rng.uniform() < 0.5 ? -1.0 : 1.0, rng.uniform() < 0.5 ? -1.0 : 1.0};
+      const std::vector<double> next = {rng.uniform(-1, 1), rng.uniform(-1, 1)};
+      a.learn(s, u, -1.0, next);
+      b.learn(s, u, -1.0, next);
+    }
+    const std::vector<double> s = {0.0, 0.0}, centre = {0.0, 0.0};
+    if (a.predict(s, centre).mean > b.predict(s, centre).mean + 1e-3) ++centre_higher;
+  }
+  EXPECT_GE(centre_higher, 10) << centre_higher << " of " << kSeeds << " seeds";
 }
 
 TEST(KernelQLearner, StatsAndUncertainty) {

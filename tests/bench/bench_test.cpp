@@ -271,6 +271,11 @@ TEST(Learners, EachKernelAblationChangesItsOwnField) {
   EXPECT_EQ(kernel_config(spec, Ablation::search, 9).local_variance_scales, std::vector<double>{1.0});
   EXPECT_DOUBLE_EQ(kernel_config(spec, Ablation::optimism, 9).exploration, 0.0);
   EXPECT_EQ(kernel_config(spec, Ablation::forgetting, 9).change_window, 0u);
+  EXPECT_GT(base.action_length_hold_points, 0u);  // the hold is on by default
+  const auto no_hold = kernel_config(spec, Ablation::hold, 9);
+  EXPECT_EQ(no_hold.action_length_hold_points, 0u);
+  EXPECT_EQ(no_hold.action_length_scales, base.action_length_scales);
+  EXPECT_NO_THROW(no_hold.validate());
 }
 
 TEST(Learners, DiscreteUsesAFiveLevelGrid) {

@@ -191,7 +191,8 @@ TEST(Cli, LearnerTakesAllOneNameAListOrBoth) {
   EXPECT_EQ(learners_run({"--learner", "discrete,fido", "--ablate"}).size(), 7u);
   EXPECT_EQ(learners_run({"--learner", "kernel", "--ablate"}),
             (Names{"kernel", "kernel-no-local", "kernel-no-global", "kernel-no-search", "kernel-no-refresh",
-                   "kernel-no-optimism", "kernel-no-forgetting", "kernel-no-shared", "kernel-no-scale"}));
+                   "kernel-no-optimism", "kernel-no-forgetting", "kernel-no-shared", "kernel-no-scale",
+                   "kernel-no-hold"}));
 }
 
 TEST(Cli, AnUnknownLearnerIsNamedWithTheValidOnes) {

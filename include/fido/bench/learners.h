@@ -45,6 +45,7 @@ enum class Ablation {
   forgetting,  // change_window = 0: no change detector
   shared,      // shared_action_weights = {0}: no action response shared by every state
   scale,       // local_variance_scales = {1}: the local part's scale lambda fixed, not searched
+  hold,        // action_length_hold_points = 0: the action length-scale searched even on flat data
 };
 
 // One row of the table of kinds.

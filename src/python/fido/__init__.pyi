@@ -173,6 +173,7 @@ class KernelQLearner(Learner):
         local_variance_scales: Sequence[float] = [0.1, 0.3, 1.0, 3.0],
         local_variance_prior_width: float = 1.0,
         pure_action_weight: float = 0.1,
+        action_length_hold_points: int = 32,
         search_points: int = 32,
         exploration: float = 1.5,
         change_window: int = 4,

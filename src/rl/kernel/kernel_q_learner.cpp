@@ -7,8 +7,8 @@
 //      detected change only the points since the change stay;
 //   4. targets_per_reward stored targets are recomputed with the new model, round-robin;
 //   5. one step of the hyperparameter search (a move factors the memory again), the action
-//      length-scale held while the memory holds at most 32 points and a constant explains the
-//      targets as well as the model does;
+//      length-scale held while the memory holds at most action_length_hold_points (32) points and
+//      a constant explains the targets as well as the model does;
 //   6. alpha = A^-1 y, and the optimistic action for s' is prepared for the next choose_action().
 #include "fido/kernel_q_learner.h"
 
@@ -198,7 +198,7 @@ void KernelQLearner::Impl::update(double reward, const kernel::PointCredit& cred
   // While the memory is small and its targets flat, they say nothing about the action
   // length-scale (hyperparameter_search.h).
   const bool hold_action_length =
-      model.size() <= kernel::kFullSweepPoints && !kernel::targets_show_variation(model);
+      model.size() <= config.action_length_hold_points && !kernel::targets_show_variation(model);
   if (search.step(model, hold_action_length)) {
     ++hyperparameter_moves;
     model.set_hyperparameters(search.current());

@@ -89,6 +89,8 @@ void KernelQLearnerConfig::validate() const {
     bad("search_points", std::to_string(search_points),
         "with memory_capacity, one choose_action() would do more than 1e8 kernel steps");
   }
+  require(action_length_hold_points <= 1024, "action_length_hold_points",
+          static_cast<double>(action_length_hold_points), "must be in [0, 1024]");
   require(std::isfinite(exploration) && exploration >= 0 && exploration <= 1e3, "exploration", exploration,
           "must be in [0, 1000]");
   require(change_window < memory_capacity && change_window <= 64, "change_window",

@@ -47,6 +47,7 @@ void serialize(Ar& ar, C& c) {
   }
   ar(c.pure_action_weight, "pure_action_weight");
   ar(c.search_points, "search_points");
+  ar.since(6, c.action_length_hold_points, "action_length_hold_points");
   ar(c.exploration, "exploration");
   ar(c.change_window, "change_window");
   ar(c.change_threshold, "change_threshold");
