@@ -188,11 +188,12 @@ TEST(Learners, AblationsBelongToTheirKind) {
   EXPECT_TRUE(ablations_of(LearnerKind::discrete).empty());
   EXPECT_EQ(all_ablations().data(), fido.data());
   const auto kernel = ablations_of(LearnerKind::kernel);
-  ASSERT_EQ(kernel.size(), 8u);
+  ASSERT_EQ(kernel.size(), 9u);
   EXPECT_EQ(kernel[0], Ablation::local);
   EXPECT_EQ(kernel[5], Ablation::forgetting);
   EXPECT_EQ(kernel[6], Ablation::shared);
   EXPECT_EQ(kernel[7], Ablation::scale);
+  EXPECT_EQ(kernel[8], Ablation::hold);
   EXPECT_NO_THROW(check_spec({LearnerKind::kernel, Ablation::optimism}));
   EXPECT_THROW(check_spec({LearnerKind::kernel, Ablation::replay}), std::invalid_argument);
   EXPECT_THROW(check_spec({LearnerKind::fido, Ablation::search}), std::invalid_argument);
