@@ -71,6 +71,8 @@ KernelQLearnerConfig live_training_config(KernelQLearnerConfig config, CreditRul
 // The rule when none is asked for, by measurement (docs/live-training.md, "The credit rule"):
 // scaled for the kernel learner (KernelQLearner), relative for any other learner.
 CreditRule default_credit_rule(const Learner& learner);
+inline constexpr CreditRule kKernelDefaultCreditRule = CreditRule::scaled;
+inline constexpr CreditRule kOtherDefaultCreditRule = CreditRule::relative;
 
 // Every rule, in the order above.
 std::span<const CreditRule> all_credit_rules();

@@ -76,6 +76,10 @@ serve::SessionConfig session_config(const ServeOptions& o) {
     if (!kind) throw UsageError("--learner must be kernel or fido");
     c.learner = *kind;
   }
+  if (o.memory != 0) {
+    if (c.learner != serve::LearnerKind::kernel) throw UsageError("--memory is the kernel learner's; --learner fido has none");
+    c.kernel_memory = o.memory;
+  }
   try {
     c.validate();
   } catch (const std::invalid_argument& e) {
@@ -161,6 +165,9 @@ int run_serve(const ServeOptions& options, const Environment& env) {
   if (resumed && !options.learner.empty() && status.learner != config.learner) {
     learner += " (the kind " + config.model->string() + " holds; --learner " + options.learner +
                " is for new models)";
+  }
+  if (resumed && options.memory != 0) {
+    learner += " (--memory is for new models; " + config.model->string() + " keeps its own)";
   }
   const std::string robot_text = status.transport == "sim"
                                      ? "robot sim, task " + options.task

@@ -28,6 +28,7 @@ struct ServeOptions {
   std::string credit_rule;                // live: a CreditRule's name; empty: the default
   std::string explore;                    // live: MODE[:HOLD]; empty: the learner's default
   std::uint64_t seed = 0;
+  std::size_t memory = 0;  // a new kernel learner's memory in points; 0: not given (the default)
   bool quiet_qr = false;  // no QR code (scripts, tests)
 };
 

@@ -34,7 +34,7 @@ KernelQLearnerConfig live_training_config(KernelQLearnerConfig config, CreditRul
 }
 
 CreditRule default_credit_rule(const Learner& learner) {
-  return dynamic_cast<const KernelQLearner*>(&learner) != nullptr ? CreditRule::scaled : CreditRule::relative;
+  return dynamic_cast<const KernelQLearner*>(&learner) != nullptr ? kKernelDefaultCreditRule : kOtherDefaultCreditRule;
 }
 
 std::string_view credit_rule_name(CreditRule rule) {

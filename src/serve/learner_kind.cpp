@@ -49,6 +49,15 @@ std::string LearnerShape::describe() const {
   return text;
 }
 
+KernelQLearnerConfig kernel_learner_config(const RobotSpec& robot, std::uint64_t seed) {
+  KernelQLearnerConfig c;
+  c.state_dims = robot.sensor_dims;
+  c.action_min = robot.action_min;
+  c.action_max = robot.action_max;
+  c.seed = seed;
+  return c;
+}
+
 std::unique_ptr<Learner> make_learner(LearnerKind kind, const RobotSpec& robot, std::uint64_t seed) {
   switch (kind) {
     case LearnerKind::fido: {
@@ -59,14 +68,7 @@ std::unique_ptr<Learner> make_learner(LearnerKind kind, const RobotSpec& robot, 
       c.seed = seed;
       return std::make_unique<ControlSystem>(std::move(c));
     }
-    case LearnerKind::kernel: {
-      KernelQLearnerConfig c;
-      c.state_dims = robot.sensor_dims;
-      c.action_min = robot.action_min;
-      c.action_max = robot.action_max;
-      c.seed = seed;
-      return std::make_unique<KernelQLearner>(std::move(c));
-    }
+    case LearnerKind::kernel: return std::make_unique<KernelQLearner>(kernel_learner_config(robot, seed));
   }
   throw std::invalid_argument("unknown learner kind");
 }

@@ -27,9 +27,10 @@ struct LearnerShape {
   std::string describe() const;
 };
 
+// The kernel learner's default configuration for the robot's sensors and action box.
+KernelQLearnerConfig kernel_learner_config(const RobotSpec& robot, std::uint64_t seed);
 // A new learner of `kind` for the robot's sensors and action box, seeded with `seed`, in its default
-// configuration at either pace (the kernel learner's default searches the local scale, which is
-// all live_training_config() would change).
+// configuration (TrainingSession adapts a kernel learner's to the live pace and --memory).
 std::unique_ptr<Learner> make_learner(LearnerKind kind, const RobotSpec& robot, std::uint64_t seed);
 
 // The name of the learner's kind as model files and the benchmark call it: "kernel", "fido" or

@@ -42,6 +42,13 @@ std::optional<Pace> parse_pace(std::string_view text) {
   return std::nullopt;
 }
 
+namespace {
+// A kernel learner's smallest and largest memory for kernel_memory: its default refreshes 8
+// targets per reward, and KernelQLearnerConfig allows at most 1024 points.
+constexpr std::size_t kMinKernelMemory = 8;
+constexpr std::size_t kMaxKernelMemory = 1024;
+}  // namespace
+
 void SessionConfig::validate() const {
   if (!(rate_hz > 0.0 && rate_hz <= 1000.0)) {
     throw std::invalid_argument("rate_hz must be in (0, 1000], got " + std::to_string(rate_hz));
@@ -54,6 +61,14 @@ void SessionConfig::validate() const {
   if (pace != Pace::lockstep && pace != Pace::live) throw std::invalid_argument("pace is unknown");
   credit.validate();
   if (explore) explore->validate();
+  if (kernel_memory && (*kernel_memory < kMinKernelMemory || *kernel_memory > kMaxKernelMemory)) {
+    throw std::invalid_argument("kernel_memory must be in [" + std::to_string(kMinKernelMemory) + ", " +
+                                std::to_string(kMaxKernelMemory) + "] points, got " +
+                                std::to_string(*kernel_memory));
+  }
+  if (kernel_memory && learner != LearnerKind::kernel) {
+    throw std::invalid_argument("kernel_memory is the kernel learner's; learner fido has no such memory");
+  }
   if (pace == Pace::live && autoreward) {
     throw std::invalid_argument("autoreward is for the lockstep pace (the taskmaster rewards each "
                                 "action at once), not live");
@@ -97,14 +112,13 @@ struct TrainingSession::State {
     if (config.model && std::filesystem::exists(*config.model)) {
       return open_model(*config.model, spec);
     }
-    std::unique_ptr<Learner> fresh = make_learner(config.learner, spec, config.seed);
+    if (config.learner != LearnerKind::kernel) return make_learner(config.learner, spec, config.seed);
     // A new kernel learner at the live pace takes the configuration for its credit rule (a larger
-    // memory for mixture); a model from a file keeps the memory it was saved with.
-    if (const auto* kernel = dynamic_cast<const KernelQLearner*>(fresh.get()); kernel && config.pace == Pace::live) {
-      const CreditRule rule = config.credit_rule.value_or(default_credit_rule(*kernel));
-      fresh = std::make_unique<KernelQLearner>(live_training_config(kernel->config(), rule));
-    }
-    return fresh;
+    // memory for mixture), then the memory asked for; a model from a file keeps its own.
+    KernelQLearnerConfig c = kernel_learner_config(spec, config.seed);
+    if (config.pace == Pace::live) c = live_training_config(std::move(c), config.credit_rule.value_or(kKernelDefaultCreditRule));
+    if (config.kernel_memory) c.memory_capacity = *config.kernel_memory;
+    return std::make_unique<KernelQLearner>(std::move(c));
   }
 
   // --- Learner thread -------------------------------------------------------------------------

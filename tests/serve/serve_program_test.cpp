@@ -233,6 +233,10 @@ TEST_F(ServeProgram, BadOptionsExit2WithOneLine) {
                                              {"--credit-rule", "guess"},
                                              {"--explore", "wander"},
                                              {"--explore", "offset:-1"},
+                                             {"--memory", "4"},
+                                             {"--memory", "2000"},
+                                             {"--memory", "many"},
+                                             {"--learner", "fido", "--memory", "64"},
                                              {"--bogus"}}) {
     ServerProcess p(kBinary, args(bad), dir_);
     EXPECT_EQ(p.wait_for_exit(std::chrono::seconds(10)), 2) << bad[0];

@@ -259,6 +259,17 @@ TEST(TrainingSession, BadConfigsAreRefused) {
     c.actions_per_reward = k;
     EXPECT_THROW(TrainingSession(std::make_unique<ScriptedRobot>(log), c), std::invalid_argument);
   }
+  for (std::size_t points : {std::size_t{0}, std::size_t{7}, std::size_t{1025}}) {
+    SessionConfig c = fast();
+    c.kernel_memory = points;
+    EXPECT_THROW(TrainingSession(std::make_unique<ScriptedRobot>(log), c), std::invalid_argument) << points;
+  }
+  {
+    SessionConfig c = fast();
+    c.learner = LearnerKind::fido;
+    c.kernel_memory = 64;  // the kernel learner's: fido's has none
+    EXPECT_THROW(TrainingSession(std::make_unique<ScriptedRobot>(log), c), std::invalid_argument);
+  }
   EXPECT_THROW(TrainingSession(nullptr, fast()), std::invalid_argument);
 }
 
@@ -799,6 +810,43 @@ TEST(TrainingSessionLive, ANewKernelModelSearchesTheLocalScaleAtEitherPace) {
     const KernelQLearner saved = KernelQLearner::load(*c.model);
     EXPECT_EQ(saved.config().local_variance_scales, (std::vector<double>{0.1, 0.3, 1.0, 3.0}))
         << to_string(pace);
+  }
+}
+
+// The memory a new kernel learner gets: the default's, the credit rule mixture's at the live pace,
+// or what kernel_memory asks for at either pace; a model file keeps the memory it was saved with.
+TEST(TrainingSessionLive, ANewKernelModelsMemoryIsTheDefaultTheRulesOrTheOneAskedFor) {
+  struct Case {
+    Pace pace;
+    std::optional<CreditRule> rule;
+    std::optional<std::size_t> memory;
+    std::size_t expected;
+  };
+  for (const Case& k : std::vector<Case>{{Pace::lockstep, std::nullopt, std::nullopt, 128},
+                                         {Pace::live, std::nullopt, std::nullopt, 128},
+                                         {Pace::live, CreditRule::mixture, std::nullopt, kLiveMixtureMemory},
+                                         {Pace::live, CreditRule::mixture, 256, 256},
+                                         {Pace::lockstep, std::nullopt, 64, 64},
+                                         {Pace::live, CreditRule::scaled, 8, 8}}) {
+    TempDir dir;
+    RobotLog log;
+    SessionConfig c = k.pace == Pace::live ? live() : fast();
+    c.credit_rule = k.rule;
+    c.kernel_memory = k.memory;
+    c.model = dir / "model.fido";
+    {
+      TrainingSession session(std::make_unique<ScriptedRobot>(log), c);
+      session.save();
+    }
+    EXPECT_EQ(KernelQLearner::load(*c.model).config().memory_capacity, k.expected)
+        << to_string(k.pace) << " " << k.memory.value_or(0);
+    // Started again on the file with another memory asked for, it keeps the file's.
+    c.kernel_memory = 32;
+    {
+      TrainingSession session(std::make_unique<ScriptedRobot>(log), c);
+      session.save();
+    }
+    EXPECT_EQ(KernelQLearner::load(*c.model).config().memory_capacity, k.expected);
   }
 }
 

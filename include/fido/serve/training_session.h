@@ -72,6 +72,11 @@ struct SessionConfig {
   // Live pace: how the learner explores (fido::LiveExplorer; docs/live-training.md).
   // nullopt: default_live_explorer's choice for the learner.
   std::optional<LiveExplorerConfig> explore;
+  // A new kernel learner's memory (KernelQLearnerConfig::memory_capacity), in [8, 1024]: a reward
+  // costs O(n^2) and the memory grows as n^2, so a small board may want fewer points. nullopt:
+  // the default's 128, or at the live pace what live_training_config() gives the credit rule (384
+  // for mixture). A model file keeps the memory it was saved with. Not with learner fido.
+  std::optional<std::size_t> kernel_memory;
 
   // Throws std::invalid_argument naming the first bad field.
   void validate() const;
