@@ -12,7 +12,8 @@
 // varies, and the marginal likelihood then favours the longest action length-scale for the
 // plainest of reasons: a flat response fits flat data. On a task whose first rewards are all -1
 // (every corner of the box), that choice spreads those -1s over the untried middle of the box, so
-// that optimism goes on trying corners. So while the memory holds at most kFullSweepPoints
+// that optimism goes on trying corners. So while the memory holds at most
+// KernelQLearnerConfig::action_length_hold_points (32, as kFullSweepPoints below, by default)
 // points, the learner's sweeps leave the action length-scale where it is as long as a constant
 // explains the targets at least as well as the model in use (targets_show_variation() below).
 // The state length-scale has its prior for the same reason. (Without the limit on points, live
