@@ -56,6 +56,8 @@ inline constexpr std::size_t kKernelMaxActionDims = 12;
 
 // The most transitions one KernelQLearner::learn_credited() call takes.
 inline constexpr std::size_t kKernelMaxCreditGroup = 64;
+// The most points memory_capacity (and action_length_hold_points) may name.
+inline constexpr std::size_t kKernelMaxMemory = 1024;
 
 // One transition of a late reward's credit window (KernelQLearner::learn_credited): what was done,
 // and its prior probability of being the transition the reward rates (its delay weight, > 0; a

@@ -459,10 +459,9 @@ int run(int argc, const char* const* argv, const TaskRegistry& registry, const E
       ->check(CLI::IsMember(credit_rule_names()))
       ->type_name("RULE");
   serve_app->add_option("--memory", serve.memory,
-                        "Points a new kernel learner keeps (8 to 1024; a reward costs memory^2). "
+                        "Points a new kernel learner keeps, 8 to 1024 (a reward costs memory^2). "
                         "Default: 128, or 384 under --credit-rule mixture at --pace live. A --model "
                         "file keeps its own")
-      ->check(CLI::Range(std::size_t{8}, std::size_t{1024}))
       ->type_name("N");
   serve_app->add_option("--seed", serve.seed, "Seed of a new model and of the simulator")
       ->capture_default_str();

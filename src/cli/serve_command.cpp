@@ -76,10 +76,7 @@ serve::SessionConfig session_config(const ServeOptions& o) {
     if (!kind) throw UsageError("--learner must be kernel or fido");
     c.learner = *kind;
   }
-  if (o.memory != 0) {
-    if (c.learner != serve::LearnerKind::kernel) throw UsageError("--memory is the kernel learner's; --learner fido has none");
-    c.kernel_memory = o.memory;
-  }
+  if (o.memory != 0) c.kernel_memory = o.memory;  // validate() refuses it for learner fido
   try {
     c.validate();
   } catch (const std::invalid_argument& e) {

@@ -42,13 +42,6 @@ std::optional<Pace> parse_pace(std::string_view text) {
   return std::nullopt;
 }
 
-namespace {
-// A kernel learner's smallest and largest memory for kernel_memory: its default refreshes 8
-// targets per reward, and KernelQLearnerConfig allows at most 1024 points.
-constexpr std::size_t kMinKernelMemory = 8;
-constexpr std::size_t kMaxKernelMemory = 1024;
-}  // namespace
-
 void SessionConfig::validate() const {
   if (!(rate_hz > 0.0 && rate_hz <= 1000.0)) {
     throw std::invalid_argument("rate_hz must be in (0, 1000], got " + std::to_string(rate_hz));
@@ -61,9 +54,9 @@ void SessionConfig::validate() const {
   if (pace != Pace::lockstep && pace != Pace::live) throw std::invalid_argument("pace is unknown");
   credit.validate();
   if (explore) explore->validate();
-  if (kernel_memory && (*kernel_memory < kMinKernelMemory || *kernel_memory > kMaxKernelMemory)) {
-    throw std::invalid_argument("kernel_memory must be in [" + std::to_string(kMinKernelMemory) + ", " +
-                                std::to_string(kMaxKernelMemory) + "] points, got " +
+  if (kernel_memory && (*kernel_memory < kMinSessionKernelMemory || *kernel_memory > kKernelMaxMemory)) {
+    throw std::invalid_argument("kernel_memory must be in [" + std::to_string(kMinSessionKernelMemory) + ", " +
+                                std::to_string(kKernelMaxMemory) + "] points, got " +
                                 std::to_string(*kernel_memory));
   }
   if (kernel_memory && learner != LearnerKind::kernel) {

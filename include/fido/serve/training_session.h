@@ -51,6 +51,10 @@ std::string_view to_string(Pace pace);
 // "lockstep", "live"; nullopt for anything else.
 std::optional<Pace> parse_pace(std::string_view text);
 
+// The smallest SessionConfig::kernel_memory: the kernel learner's default refreshes 8 stored
+// targets per reward, so a memory must hold at least that many.
+inline constexpr std::size_t kMinSessionKernelMemory = 8;
+
 struct SessionConfig {
   double rate_hz = 10.0;               // control steps per second, in (0, 1000]
   std::size_t actions_per_reward = 1;  // train mode waits for a reward after this many, [1, 1000]
@@ -72,7 +76,8 @@ struct SessionConfig {
   // Live pace: how the learner explores (fido::LiveExplorer; docs/live-training.md).
   // nullopt: default_live_explorer's choice for the learner.
   std::optional<LiveExplorerConfig> explore;
-  // A new kernel learner's memory (KernelQLearnerConfig::memory_capacity), in [8, 1024]: a reward
+  // A new kernel learner's memory (KernelQLearnerConfig::memory_capacity), in
+  // [kMinSessionKernelMemory, kKernelMaxMemory] = [8, 1024]: a reward
   // costs O(n^2) and the memory grows as n^2, so a small board may want fewer points. nullopt:
   // the default's 128, or at the live pace what live_training_config() gives the credit rule (384
   // for mixture). A model file keeps the memory it was saved with. Not with learner fido.

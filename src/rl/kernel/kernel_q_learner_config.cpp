@@ -39,7 +39,8 @@ void KernelQLearnerConfig::validate() const {
   require(state_dims > 0 && state_dims <= 1024, "state_dims", static_cast<double>(state_dims),
           "must be in [1, 1024]");
   util::check_action_box(kOwner, action_min, action_max, kKernelMaxActionDims);
-  require(memory_capacity >= 2 && memory_capacity <= 1024, "memory_capacity",
+  static_assert(kKernelMaxMemory == 1024, "the messages below name the bound");
+  require(memory_capacity >= 2 && memory_capacity <= kKernelMaxMemory, "memory_capacity",
           static_cast<double>(memory_capacity), "must be in [2, 1024]");
   require(discount >= 0 && discount < 1, "discount", discount, "must be in [0, 1)");
   require(targets_per_reward <= memory_capacity, "targets_per_reward",
@@ -89,7 +90,7 @@ void KernelQLearnerConfig::validate() const {
     bad("search_points", std::to_string(search_points),
         "with memory_capacity, one choose_action() would do more than 1e8 kernel steps");
   }
-  require(action_length_hold_points <= 1024, "action_length_hold_points",
+  require(action_length_hold_points <= kKernelMaxMemory, "action_length_hold_points",
           static_cast<double>(action_length_hold_points), "must be in [0, 1024]");
   require(std::isfinite(exploration) && exploration >= 0 && exploration <= 1e3, "exploration", exploration,
           "must be in [0, 1000]");
